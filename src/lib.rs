@@ -1,0 +1,17 @@
+//! # nrev
+//!
+//! Robustness studies of strut-mounted roller-screw inerters for helicopter N/rev
+//! vibration: does the inerter keep cabin vibration down across friction (wear,
+//! lubrication), rotor speed deviation and forcing level?
+//!
+//! - [`physics`]: the inerter device, the quarter-helicopter model (paper Eq. 6–9) and the
+//!   friction solvers (exact stick–slip, equivalent damping).
+//! - [`cli`]: the `nrev` command line.
+//!
+//! Reference: Tamer, Masarati, Zilletti, Bottasso, *Experimental and numerical
+//! investigation of a novel strut-mounted roller-screw inerter for helicopter vibration
+//! attenuation* (`shared/seed/inerter-paper.txt`). All quantities are SI.
+#![deny(missing_docs)]
+
+pub mod cli;
+pub mod physics;

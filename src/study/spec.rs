@@ -1,0 +1,429 @@
+//! Job files: the TOML description of a study, parsed as written ("raw") and checked
+//! into a [`StudySpec`] with every error located by file, line and key.
+//!
+//! ```toml
+//! [study]
+//! name = "paper_fig13"        # identifies the study in the database
+//! model = "quarter"           # the model evaluated per sample
+//! solver = "exact"            # exact | equivalent
+//! design = "factorial"        # factorial | monte_carlo | latin_hypercube | sobol
+//! seed = 13                   # all randomness derives from it
+//! samples = 1000              # per grid cell, for the sampling designs
+//! outputs = ["ratio_h1"]      # optional: outputs to keep (default: all)
+//!
+//! [quarter]                   # optional: nominal helicopter (default: Table 1)
+//! strut_stiffness_n_per_m = 100e6
+//!
+//! [parameters]                # one entry per varied or fixed model input
+//! friction_n = 500.0                                          # fixed
+//! forcing_n = { grid = [2000, 5000, 10000] }                  # crossed (factorial)
+//! excitation_hz = { linspace = [19.0, 21.0, 41] }             # crossed, evenly spaced
+//! rotor_speed_deviation_pct = { distribution = "normal", mean = 0.0, std = 1.0 }
+//!
+//! [report]                    # read by `nrev report`; does not change results
+//! thresholds = { ratio_h1 = [0.5, 1.0] }
+//! group_by = ["forcing_n"]
+//! ```
+//!
+//! Distributions: `uniform {low, high}`, `normal {mean, std}`,
+//! `truncated_normal {mean, std, low, high}`, `lognormal {mu, sigma}` (of $\ln x$),
+//! `triangular {low, mode, high}`. Unknown keys anywhere are errors.
+
+use super::distribution::Distribution;
+use crate::physics::quarter::QuarterModel;
+use crate::physics::response::Solver;
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+use toml::Spanned;
+
+/// A job file problem, located in the file.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}:{line}: {key}: {message}")]
+pub struct SpecError {
+    /// The job file.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// Dotted key path (`parameters.friction_n`).
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Sampling design of a study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// Every combination of the grid values; no distributions.
+    Factorial,
+    /// Independent pseudo-random samples (ChaCha8, seeded per sample).
+    MonteCarlo,
+    /// Latin hypercube: one sample in each of `samples` equal-probability strata per input.
+    LatinHypercube,
+    /// Owen-scrambled Sobol sequence (sobol_burley).
+    Sobol,
+}
+
+impl Design {
+    /// Name as written in job files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Design::Factorial => "factorial",
+            Design::MonteCarlo => "monte_carlo",
+            Design::LatinHypercube => "latin_hypercube",
+            Design::Sobol => "sobol",
+        }
+    }
+}
+
+/// Model evaluated per sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// The quarter-helicopter model (paper §3.1).
+    Quarter,
+}
+
+impl ModelKind {
+    /// Name as written in job files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Quarter => "quarter",
+        }
+    }
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawJob {
+    study: RawStudy,
+    #[serde(default)]
+    quarter: Option<QuarterModel>,
+    #[serde(default)]
+    parameters: BTreeMap<String, Spanned<RawParameter>>,
+    #[serde(default, skip_serializing)]
+    report: Option<ReportSection>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: Option<String>,
+    model: ModelKind,
+    #[serde(default = "default_solver")]
+    solver: Solver,
+    design: Design,
+    seed: u64,
+    #[serde(default)]
+    samples: Option<Spanned<u64>>,
+    #[serde(default)]
+    outputs: Option<Spanned<Vec<String>>>,
+}
+
+fn default_solver() -> Solver {
+    Solver::Exact
+}
+
+/// The `[report]` section: thresholds and grouping used by `nrev report`.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSection {
+    /// Exceedance thresholds per output.
+    #[serde(default)]
+    pub thresholds: BTreeMap<String, Vec<f64>>,
+    /// Inputs to group statistics by.
+    #[serde(default)]
+    pub group_by: Vec<String>,
+}
+
+/// A parameter entry as written: a bare number or a table.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+enum RawParameter {
+    Number(f64),
+    Table(RawParameterTable),
+}
+
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawParameterTable {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    value: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    grid: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    linspace: Option<(f64, f64, u64)>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    distribution: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    low: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    high: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mean: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    std: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mode: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mu: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sigma: Option<f64>,
+}
+
+// A hand-written visitor so that errors inside a table (an unknown key, a string for a
+// number) keep serde's precise message instead of "did not match any variant".
+impl<'de> Deserialize<'de> for RawParameter {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ParameterVisitor;
+        impl<'de> Visitor<'de> for ParameterVisitor {
+            type Value = RawParameter;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number or a table such as { grid = [...] } or { distribution = \"normal\", ... }")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawParameter, E> {
+                Ok(RawParameter::Number(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawParameter, E> {
+                Ok(RawParameter::Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawParameter, E> {
+                Ok(RawParameter::Number(v as f64))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RawParameter, A::Error> {
+                RawParameterTable::deserialize(de::value::MapAccessDeserializer::new(map)).map(RawParameter::Table)
+            }
+        }
+        deserializer.deserialize_any(ParameterVisitor)
+    }
+}
+
+/// How one model input is set.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Parameter {
+    /// The same value in every sample.
+    Fixed(f64),
+    /// Values crossed with every other grid (full factorial).
+    Grid(Vec<f64>),
+    /// Drawn from a distribution by the sampling design.
+    Random(Distribution),
+}
+
+/// A checked job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudySpec {
+    /// Study name.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// Model evaluated per sample.
+    pub model: ModelKind,
+    /// Friction solver.
+    pub solver: Solver,
+    /// Sampling design.
+    pub design: Design,
+    /// Study seed.
+    pub seed: u64,
+    /// Samples per grid cell for sampling designs (1 for factorial).
+    pub samples_per_cell: u64,
+    /// Nominal quarter-model data.
+    pub quarter: QuarterModel,
+    /// Inputs by name (sorted), each fixed, gridded or random.
+    pub parameters: BTreeMap<String, Parameter>,
+    /// Outputs kept, in order.
+    pub outputs: Vec<String>,
+    /// The `[report]` section.
+    pub report: ReportSection,
+    /// SHA-256 of the canonical form of everything that affects results.
+    pub spec_hash: String,
+    /// The job file as written.
+    pub source_text: String,
+}
+
+/// Read and check a job file.
+pub fn load(path: &Path) -> Result<StudySpec, SpecError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SpecError { file: file.clone(), line: 0, key: String::new(), message: format!("cannot read: {e}") })?;
+    parse(&file, &text)
+}
+
+/// Check job text; `file` names it in errors.
+pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
+    let at = |span: std::ops::Range<usize>, key: &str, message: String| SpecError {
+        file: file.to_string(),
+        line: line_of(text, span.start),
+        key: key.to_string(),
+        message,
+    };
+    let raw: RawJob = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+        SpecError { file: file.to_string(), line, key: key_at(text, e.span()), message: e.message().to_string() }
+    })?;
+    let name = raw.study.name.get_ref().trim().to_string();
+    if name.is_empty() || name.contains(char::is_whitespace) {
+        return Err(at(raw.study.name.span(), "study.name", "must be a non-empty name without spaces".into()));
+    }
+    let mut parameters = BTreeMap::new();
+    for (key, spanned) in &raw.parameters {
+        let path = format!("parameters.{key}");
+        super::model::check_input_name(raw.study.model, key).map_err(|m| at(spanned.span(), &path, m))?;
+        let parameter = interpret(spanned.get_ref()).map_err(|m| at(spanned.span(), &path, m))?;
+        parameters.insert(key.clone(), parameter);
+    }
+    super::model::check_input_set(raw.study.model, parameters.keys())
+        .map_err(|m| at(0..0, "parameters", m))?;
+    let has_random = parameters.values().any(|p| matches!(p, Parameter::Random(_)));
+    let samples_per_cell = match (raw.study.design, &raw.study.samples) {
+        (Design::Factorial, Some(s)) => {
+            return Err(at(s.span(), "study.samples", "factorial designs take every grid combination once; remove `samples`".into()));
+        }
+        (Design::Factorial, None) if has_random => {
+            let (key, p) = raw.parameters.iter().find(|(k, _)| matches!(parameters[*k], Parameter::Random(_))).expect("has_random");
+            return Err(at(p.span(), &format!("parameters.{key}"), "a distribution needs a sampling design (monte_carlo, latin_hypercube or sobol)".into()));
+        }
+        (Design::Factorial, None) => 1,
+        (design, None) => {
+            return Err(at(raw.study.name.span(), "study.samples", format!("design {} needs `samples`", design.name())));
+        }
+        (_, Some(s)) if *s.get_ref() == 0 => return Err(at(s.span(), "study.samples", "must be at least 1".into())),
+        (_, Some(_)) if !has_random => {
+            return Err(at(0..0, "parameters", "a sampling design needs at least one distribution parameter".into()));
+        }
+        (_, Some(s)) => *s.get_ref(),
+    };
+    let all_outputs = super::model::output_names(raw.study.model);
+    let outputs = match &raw.study.outputs {
+        None => all_outputs.iter().map(|s| s.to_string()).collect(),
+        Some(list) => {
+            for name in list.get_ref() {
+                if !all_outputs.contains(&name.as_str()) {
+                    return Err(at(list.span(), "study.outputs", format!("unknown output `{name}`; known: {}", all_outputs.join(", "))));
+                }
+            }
+            list.get_ref().clone()
+        }
+    };
+    let report = raw.report.clone().unwrap_or_default();
+    let canonical = serde_json::to_string(&raw).map_err(|e| at(0..0, "", format!("internal: {e}")))?;
+    let spec_hash = Sha256::digest(canonical.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+    Ok(StudySpec {
+        name,
+        description: raw.study.description,
+        model: raw.study.model,
+        solver: raw.study.solver,
+        design: raw.study.design,
+        seed: raw.study.seed,
+        samples_per_cell,
+        quarter: raw.quarter.unwrap_or_default(),
+        parameters,
+        outputs,
+        report,
+        spec_hash,
+        source_text: text.to_string(),
+    })
+}
+
+fn interpret(raw: &RawParameter) -> Result<Parameter, String> {
+    let table = match raw {
+        RawParameter::Number(v) => return finite(*v, "value").map(Parameter::Fixed),
+        RawParameter::Table(t) => t,
+    };
+    let forms = [table.value.is_some(), table.grid.is_some(), table.linspace.is_some(), table.distribution.is_some()];
+    if forms.iter().filter(|&&f| f).count() != 1 {
+        return Err("give exactly one of `value`, `grid`, `linspace` or `distribution`".into());
+    }
+    let dist_keys = [table.low, table.high, table.mean, table.std, table.mode, table.mu, table.sigma];
+    if table.distribution.is_none() && dist_keys.iter().any(Option::is_some) {
+        return Err("low/high/mean/std/mode/mu/sigma belong to a `distribution`".into());
+    }
+    if let Some(v) = table.value {
+        return finite(v, "value").map(Parameter::Fixed);
+    }
+    if let Some(values) = &table.grid {
+        if values.is_empty() {
+            return Err("grid must not be empty".into());
+        }
+        for &v in values {
+            finite(v, "grid value")?;
+        }
+        return Ok(Parameter::Grid(values.clone()));
+    }
+    if let Some((lo, hi, n)) = table.linspace {
+        finite(lo, "linspace start")?;
+        finite(hi, "linspace end")?;
+        if n < 2 {
+            return Err("linspace = [start, end, n] needs n >= 2".into());
+        }
+        let values = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+        return Ok(Parameter::Grid(values));
+    }
+    let name = table.distribution.as_deref().unwrap_or_default();
+    let need = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("distribution {name} needs `{key}`"));
+    let unexpected = |allowed: &[&str]| -> Result<(), String> {
+        let given = [("low", table.low), ("high", table.high), ("mean", table.mean), ("std", table.std), ("mode", table.mode), ("mu", table.mu), ("sigma", table.sigma)];
+        match given.iter().find(|(k, v)| v.is_some() && !allowed.contains(k)) {
+            Some((k, _)) => Err(format!("distribution {name} does not take `{k}` (it takes {})", allowed.join(", "))),
+            None => Ok(()),
+        }
+    };
+    let dist = match name {
+        "uniform" => {
+            unexpected(&["low", "high"])?;
+            Distribution::uniform(need(table.low, "low")?, need(table.high, "high")?)
+        }
+        "normal" => {
+            unexpected(&["mean", "std"])?;
+            Distribution::normal(need(table.mean, "mean")?, need(table.std, "std")?)
+        }
+        "truncated_normal" => {
+            unexpected(&["mean", "std", "low", "high"])?;
+            Distribution::truncated_normal(need(table.mean, "mean")?, need(table.std, "std")?, need(table.low, "low")?, need(table.high, "high")?)
+        }
+        "lognormal" => {
+            unexpected(&["mu", "sigma"])?;
+            Distribution::lognormal(need(table.mu, "mu")?, need(table.sigma, "sigma")?)
+        }
+        "triangular" => {
+            unexpected(&["low", "mode", "high"])?;
+            Distribution::triangular(need(table.low, "low")?, need(table.mode, "mode")?, need(table.high, "high")?)
+        }
+        other => Err(format!("unknown distribution `{other}` (uniform, normal, truncated_normal, lognormal, triangular)")),
+    }?;
+    Ok(Parameter::Random(dist))
+}
+
+fn finite(v: f64, what: &str) -> Result<f64, String> {
+    if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite, got {v}")) }
+}
+
+/// 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+}
+
+/// Best-effort dotted key of the table a parse error sits in (the nearest `[header]`
+/// above it, plus the key on the error's line).
+fn key_at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else { return String::new() };
+    let before = &text[..span.start.min(text.len())];
+    let header = before
+        .lines()
+        .rev()
+        .find_map(|l| l.trim().strip_prefix('[').and_then(|r| r.split(']').next()).map(str::trim))
+        .unwrap_or("");
+    let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let key = line.split('=').next().map(str::trim).filter(|k| !k.starts_with('[') && !k.is_empty());
+    match (header, key) {
+        ("", Some(k)) => k.to_string(),
+        (h, Some(k)) => format!("{h}.{k}"),
+        (h, None) => h.to_string(),
+    }
+}
