@@ -6,6 +6,9 @@
 //!
 //! - [`physics`]: the inerter device, the quarter-helicopter model (paper Eq. 6–9) and the
 //!   friction solvers (exact stick–slip, equivalent damping).
+//! - [`study`]: job files, designs, the parallel runner.
+//! - [`store`]: the SQLite results database.
+//! - [`report`]: polars frames and exports.
 //! - [`cli`]: the `nrev` command line.
 //!
 //! Reference: Tamer, Masarati, Zilletti, Bottasso, *Experimental and numerical
@@ -15,3 +18,6 @@
 
 pub mod cli;
 pub mod physics;
+pub mod report;
+pub mod store;
+pub mod study;

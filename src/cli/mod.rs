@@ -1,11 +1,18 @@
 //! The `nrev` command line: argument definitions and one function per subcommand.
 //!
 //! Exit codes: 0 success, 1 a failure while running, 2 bad input (arguments, files,
-//! parameters out of range).
+//! parameters out of range), 3 a study finished with failed samples.
 
+mod export;
 mod quarter;
+mod query;
+mod run;
+mod studies;
+mod table;
 
+use crate::store::{Provenance, Store, StudyRow};
 use clap::{Parser, Subcommand};
+use std::path::Path;
 use std::process::ExitCode;
 
 /// Robustness studies of strut-mounted roller-screw inerters against helicopter N/rev vibration.
@@ -20,6 +27,63 @@ pub struct Cli {
 enum Command {
     /// One operating point of the quarter-helicopter model (paper §3.1, Table 1 defaults).
     Quarter(quarter::QuarterArgs),
+    /// Run (or resume) the study of a job file and store every result.
+    Run(run::RunArgs),
+    /// List the studies of a database with their progress and provenance.
+    Studies(studies::StudiesArgs),
+    /// Print the samples of a study, filtered on inputs and outputs.
+    Query(query::QueryArgs),
+    /// Write every sample of a study to a CSV or Parquet file.
+    Export(export::ExportArgs),
+}
+
+/// The `--db` default.
+mod database_arg {
+    /// Default results database, in the working directory.
+    pub const DEFAULT: &str = "nrev.sqlite";
+}
+
+/// Provenance of this process.
+fn provenance() -> Provenance {
+    Provenance {
+        nrev_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_revision: option_env!("NREV_GIT_REVISION").map(String::from),
+        host: gethostname::gethostname().to_string_lossy().into_owned(),
+    }
+}
+
+/// A single-threaded tokio runtime for the database work of one command.
+fn runtime() -> Result<tokio::runtime::Runtime, Failure> {
+    tokio::runtime::Builder::new_current_thread().enable_time().build().map_err(Failure::runtime)
+}
+
+/// Open (or create) the database.
+async fn open_store(path: &Path) -> Result<Store, Failure> {
+    Store::open(path).await.map_err(Failure::runtime)
+}
+
+/// Open a database that must already exist.
+async fn open_existing(path: &Path) -> Result<Store, Failure> {
+    if !path.exists() {
+        return Err(Failure::input(anyhow::anyhow!("no database at {} (give --db PATH)", path.display())));
+    }
+    open_store(path).await
+}
+
+/// Open an existing database and find a study in it.
+async fn find_study(path: &Path, name: &str) -> Result<(Store, StudyRow), Failure> {
+    let mut store = open_existing(path).await?;
+    match store.find_study(name).await.map_err(Failure::runtime)? {
+        Some(study) => Ok((store, study)),
+        None => {
+            let known: Vec<String> = store.list_studies().await.map_err(Failure::runtime)?.into_iter().map(|s| s.name).collect();
+            Err(Failure::input(anyhow::anyhow!(
+                "no study `{name}` in {} (studies: {})",
+                path.display(),
+                if known.is_empty() { "none".to_string() } else { known.join(", ") }
+            )))
+        }
+    }
 }
 
 /// An error with the exit code it maps to.
@@ -48,6 +112,10 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Quarter(args) => quarter::run(&args),
+        Command::Run(args) => run::run(&args),
+        Command::Studies(args) => studies::run(&args),
+        Command::Query(args) => query::run(&args),
+        Command::Export(args) => export::run(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

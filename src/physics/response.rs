@@ -73,25 +73,44 @@ pub struct QuarterResponse {
     pub residual: f64,
 }
 
+/// Names of [`QuarterResponse::output_values`], in order: what studies can store.
+pub const OUTPUT_NAMES: [&str; 15] = [
+    "pole_hz",
+    "baseline_accel_mps2",
+    "linear_accel_mps2",
+    "accel_h1_mps2",
+    "accel_peak_mps2",
+    "linear_ratio",
+    "ratio_h1",
+    "ratio_peak",
+    "strut_elongation_ratio",
+    "strut_elongation_ratio_linear",
+    "stick_fraction",
+    "iterations",
+    "residual",
+    "inertance_kg",
+    "excitation_hz",
+];
+
 impl QuarterResponse {
-    /// The numeric outputs as `(name, value)` pairs, in a fixed order.
-    pub fn outputs(&self) -> [(&'static str, f64); 15] {
+    /// The numeric outputs, in the order of [`OUTPUT_NAMES`].
+    pub fn output_values(&self) -> [f64; 15] {
         [
-            ("pole_hz", self.pole_hz),
-            ("baseline_accel_mps2", self.baseline_accel_mps2),
-            ("linear_accel_mps2", self.linear_accel_mps2),
-            ("accel_h1_mps2", self.accel_h1_mps2),
-            ("accel_peak_mps2", self.accel_peak_mps2),
-            ("linear_ratio", self.linear_ratio),
-            ("ratio_h1", self.ratio_h1),
-            ("ratio_peak", self.ratio_peak),
-            ("strut_elongation_ratio", self.strut_elongation_ratio),
-            ("strut_elongation_ratio_linear", self.strut_elongation_ratio_linear),
-            ("stick_fraction", self.stick_fraction),
-            ("iterations", self.iterations as f64),
-            ("residual", self.residual),
-            ("inertance_kg", self.inertance_kg),
-            ("excitation_hz", self.excitation_hz),
+            self.pole_hz,
+            self.baseline_accel_mps2,
+            self.linear_accel_mps2,
+            self.accel_h1_mps2,
+            self.accel_peak_mps2,
+            self.linear_ratio,
+            self.ratio_h1,
+            self.ratio_peak,
+            self.strut_elongation_ratio,
+            self.strut_elongation_ratio_linear,
+            self.stick_fraction,
+            self.iterations as f64,
+            self.residual,
+            self.inertance_kg,
+            self.excitation_hz,
         ]
     }
 }
@@ -135,4 +154,22 @@ pub fn evaluate(case: &QuarterCase, solver: Solver) -> Result<QuarterResponse> {
         iterations,
         residual,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::quarter::{OperatingPoint, QuarterModel};
+
+    /// Every output name is also the JSON key of the same value.
+    #[test]
+    fn output_names_are_the_json_keys() {
+        let model = QuarterModel::default();
+        let point = OperatingPoint { forcing_n: 8e3, friction_n: 450.0, excitation_hz: 20.3, inertance_kg: 6000.0 };
+        let response = evaluate(&QuarterCase::new(model, point).unwrap(), Solver::Exact).unwrap();
+        let json = serde_json::to_value(&response).unwrap();
+        for (name, value) in OUTPUT_NAMES.iter().zip(response.output_values()) {
+            assert_eq!(json[name].as_f64(), Some(value), "{name}");
+        }
+    }
 }

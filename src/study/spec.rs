@@ -270,6 +270,9 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
     if name.is_empty() || name.contains(char::is_whitespace) {
         return Err(at(raw.study.name.span(), "study.name", "must be a non-empty name without spaces".into()));
     }
+    if raw.study.seed > i64::MAX as u64 {
+        return Err(at(raw.study.name.span(), "study.seed", format!("must be at most {}", i64::MAX)));
+    }
     let mut parameters = BTreeMap::new();
     for (key, spanned) in &raw.parameters {
         let path = format!("parameters.{key}");

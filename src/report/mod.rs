@@ -1,0 +1,3 @@
+//! Reports and exports built on polars data frames.
+
+pub mod frame;
