@@ -1,1 +1,340 @@
-fn main(){}
+//! Integration tests: the real `nrev` binary on real SQLite files in temporary folders.
+//! Regression tests are named after their issue (`r2_…`, `r3_…`).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn nrev() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_nrev"))
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    nrev().current_dir(dir).args(args).output().expect("nrev runs")
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn json(out: &Output) -> Value {
+    assert!(out.status.success(), "nrev failed: {}", stderr(out));
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn write_job(dir: &Path, file: &str, text: &str) -> PathBuf {
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+// ---------------------------------------------------------------- issue 2: nrev quarter
+
+#[test]
+fn r2_quarter_json_has_every_key_and_the_paper_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&run_in(dir.path(), &["quarter", "--json"]));
+    for key in [
+        "inertance_kg", "pole_hz", "excitation_hz", "baseline_accel_mps2", "linear_accel_mps2", "accel_h1_mps2",
+        "accel_peak_mps2", "ratio_h1", "ratio_peak", "strut_elongation_ratio", "solver",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    assert!((v["inertance_kg"].as_f64().unwrap() - 6.33e3).abs() < 5.0);
+    assert!((v["pole_hz"].as_f64().unwrap() - 19.67).abs() < 0.005);
+    assert_eq!(v["excitation_hz"].as_f64(), Some(20.0));
+    assert_eq!(v["solver"], "exact");
+    assert!(v["linear_accel_mps2"].as_f64().unwrap() < 1e-9);
+    // Fig. 13 at 20 kN: strong attenuation but not cancellation.
+    let ratio = v["ratio_h1"].as_f64().unwrap();
+    assert!(ratio > 0.05 && ratio < 0.25, "{ratio}");
+}
+
+#[test]
+fn r2_quarter_options_change_the_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&run_in(dir.path(), &["quarter", "--json", "--rotor-speed-deviation-pct", "-1", "--forcing-n", "8000"]));
+    assert!((v["excitation_hz"].as_f64().unwrap() - 19.8).abs() < 1e-12);
+    assert_eq!(v["forcing_n"].as_f64(), Some(8000.0));
+    let eq = json(&run_in(dir.path(), &["quarter", "--json", "--solver", "equivalent", "--friction-n", "300", "--inertance-kg", "6000"]));
+    assert_eq!(eq["solver"], "equivalent");
+    assert_eq!(eq["inertance_kg"].as_f64(), Some(6000.0));
+    let table = run_in(dir.path(), &["quarter"]);
+    assert!(table.status.success());
+    assert!(stdout(&table).contains("coupled pole"), "{}", stdout(&table));
+}
+
+#[test]
+fn r2_quarter_bad_input_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, expected) in [
+        (vec!["quarter", "--forcing-n", "-3"], "forcing_n"),
+        (vec!["quarter", "--friction-n", "nan"], "friction_n"),
+        (vec!["quarter", "--excitation-hz", "0"], "excitation_hz"),
+        (vec!["quarter", "--inertance-kg", "inf"], "inertance_kg"),
+        (vec!["quarter", "--excitation-hz", "abc"], "abc"),
+        (vec!["quarter", "--excitation-hz", "20", "--rotor-speed-deviation-pct", "1"], "cannot be used with"),
+    ] {
+        let out = run_in(dir.path(), &args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(expected), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"));
+    }
+}
+
+#[test]
+fn r2_excitation_at_the_pole_is_reported_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let pole = json(&run_in(dir.path(), &["quarter", "--json"]))["pole_hz"].as_f64().unwrap();
+    let out = run_in(dir.path(), &["quarter", "--excitation-hz", &format!("{pole:.17}")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("pole"), "{}", stderr(&out));
+    assert!(!stdout(&out).contains("inf") && !stdout(&out).contains("NaN"));
+}
+
+// ---------------------------------------------------------------- issue 3: studies
+
+const SMALL_JOB: &str = r#"
+[study]
+name = "small"
+model = "quarter"
+solver = "exact"
+design = "latin_hypercube"
+samples = 40
+seed = 5
+
+[parameters]
+friction_n = { distribution = "uniform", low = 400.0, high = 600.0 }
+rotor_speed_deviation_pct = { distribution = "normal", mean = 0.0, std = 1.0 }
+forcing_n = { grid = [5000.0, 20000.0] }
+"#;
+
+/// Every sample's (index, status, inputs, outputs), without timings, from `nrev query`.
+fn results(dir: &Path, db: &str, study: &str) -> Vec<Value> {
+    let v = json(&run_in(dir, &["query", study, "--db", db, "--format", "json"]));
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.as_object_mut().unwrap().remove("wall_time_s");
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn r3_run_stores_every_sample_and_rerun_does_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    let out = run_in(dir.path(), &["run", job.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("80 total, 80 ok, 0 failed, 0 pending"), "{}", stdout(&out));
+    assert!(dir.path().join("nrev.sqlite").exists(), "default database in the working directory");
+    let again = run_in(dir.path(), &["run", job.to_str().unwrap()]);
+    assert!(again.status.success());
+    assert!(stdout(&again).contains("nothing to do"), "{}", stdout(&again));
+    let studies = run_in(dir.path(), &["studies"]);
+    assert!(stdout(&studies).contains("small") && stdout(&studies).contains("latin_hypercube"), "{}", stdout(&studies));
+    let rows = results(dir.path(), "nrev.sqlite", "small");
+    assert_eq!(rows.len(), 80);
+    assert!(rows.iter().all(|r| r["status"] == "ok"));
+}
+
+#[test]
+fn r3_same_results_whatever_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    for (db, threads) in [("one.sqlite", "1"), ("two.sqlite", "2"), ("four.sqlite", "4")] {
+        let out = run_in(dir.path(), &["run", job.to_str().unwrap(), "--db", db, "--threads", threads, "--quiet"]);
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let one = results(dir.path(), "one.sqlite", "small");
+    assert_eq!(one, results(dir.path(), "two.sqlite", "small"));
+    assert_eq!(one, results(dir.path(), "four.sqlite", "small"));
+}
+
+#[test]
+fn r3_query_filters_and_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    assert!(run_in(dir.path(), &["run", job.to_str().unwrap(), "--quiet"]).status.success());
+    let all = results(dir.path(), "nrev.sqlite", "small");
+    let expected = all.iter().filter(|r| r["inputs"]["friction_n"].as_f64().unwrap() > 550.0).count();
+    let v = json(&run_in(dir.path(), &["query", "small", "--where", "friction_n>550", "--format", "json"]));
+    assert_eq!(v.as_array().unwrap().len(), expected);
+    assert!(expected > 0 && expected < 80);
+    let both = json(&run_in(dir.path(), &["query", "small", "--where", "friction_n>550", "--where", "ratio_h1<0.3", "--format", "json"]));
+    assert!(both.as_array().unwrap().iter().all(|r| r["outputs"]["ratio_h1"].as_f64().unwrap() < 0.3));
+    let csv = run_in(dir.path(), &["query", "small", "--format", "csv", "--limit", "3"]);
+    let text = stdout(&csv);
+    assert_eq!(text.lines().count(), 4, "{text}");
+    assert!(text.starts_with("sample_index,status,"), "{text}");
+    let table = run_in(dir.path(), &["query", "small", "--where", "status=ok", "--limit", "2"]);
+    assert_eq!(stdout(&table).lines().count(), 3);
+    for bad in ["friction_n", "nonsense>1", "friction_n>1; DROP TABLE results", "status<ok"] {
+        let out = run_in(dir.path(), &["query", "small", "--where", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {}", stderr(&out));
+    }
+    assert_eq!(results(dir.path(), "nrev.sqlite", "small").len(), 80, "results survive the injection attempt");
+}
+
+#[test]
+fn r3_export_csv_and_parquet() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    assert!(run_in(dir.path(), &["run", job.to_str().unwrap(), "--quiet"]).status.success());
+    let out = run_in(dir.path(), &["export", "small", "--format", "csv", "--out", "small.csv"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(dir.path().join("small.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 81);
+    assert!(csv.lines().next().unwrap().contains("ratio_h1"));
+    let out = run_in(dir.path(), &["export", "small", "--format", "parquet", "--out", "small.parquet"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let bytes = std::fs::read(dir.path().join("small.parquet")).unwrap();
+    assert_eq!(&bytes[..4], b"PAR1");
+    assert_eq!(&bytes[bytes.len() - 4..], b"PAR1");
+    let missing = run_in(dir.path(), &["export", "nope", "--format", "csv", "--out", "x.csv"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(stderr(&missing).contains("no study `nope`"), "{}", stderr(&missing));
+}
+
+#[test]
+fn r3_failed_samples_are_stored_and_the_study_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(
+        dir.path(),
+        "fails.toml",
+        r#"
+[study]
+name = "fails"
+model = "quarter"
+design = "factorial"
+seed = 1
+[parameters]
+friction_n = { grid = [-100.0, 500.0] }
+forcing_n = { grid = [5000.0, 10000.0] }
+"#,
+    );
+    let out = run_in(dir.path(), &["run", job.to_str().unwrap(), "--quiet"]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(stdout(&out).contains("4 total, 2 ok, 2 failed, 0 pending"), "{}", stdout(&out));
+    let failed = json(&run_in(dir.path(), &["query", "fails", "--where", "status=failed", "--format", "json"]));
+    let failed = failed.as_array().unwrap();
+    assert_eq!(failed.len(), 2);
+    assert!(failed[0]["error"].as_str().unwrap().contains("friction_n"), "{}", failed[0]);
+}
+
+#[test]
+fn r3_malformed_jobs_name_file_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (SMALL_JOB.replace("seed = 5", "seed = 5\ncolour = \"red\""), "study.colour", 9),
+        (SMALL_JOB.replace("std = 1.0", "std = -1.0"), "parameters.rotor_speed_deviation_pct", 12),
+        (SMALL_JOB.replace("friction_n = {", "friction_m = {"), "parameters.friction_m", 11),
+        (SMALL_JOB.replace("low = 400.0", "lo = 400.0"), "parameters.friction_n", 11),
+        (SMALL_JOB.replace("design = \"latin_hypercube\"", "design = \"grid\""), "study.design", 6),
+        (SMALL_JOB.replace("samples = 40", "samples = \"many\""), "study.samples", 7),
+        (SMALL_JOB.replace("[parameters]", "[parameters\n"), "unclosed table", 10),
+    ];
+    for (text, key, line) in cases {
+        let job = write_job(dir.path(), "bad.toml", &text);
+        let out = run_in(dir.path(), &["run", job.to_str().unwrap()]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{key}: {err}");
+        assert!(err.contains(&format!("bad.toml:{line}:")), "line {line} of {key}: {err}");
+        assert!(err.contains(key), "{key}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    assert!(!dir.path().join("nrev.sqlite").exists(), "no database for a bad job");
+    let out = run_in(dir.path(), &["run", "missing.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("missing.toml"));
+}
+
+#[test]
+fn r3_changed_spec_under_the_same_name_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    assert!(run_in(dir.path(), &["run", job.to_str().unwrap(), "--quiet"]).status.success());
+    // A comment or a report setting does not change results: accepted.
+    let cosmetic = write_job(dir.path(), "cosmetic.toml", &format!("# a comment\n{SMALL_JOB}\n[report]\ngroup_by = [\"forcing_n\"]\n"));
+    let out = run_in(dir.path(), &["run", cosmetic.to_str().unwrap()]);
+    assert!(stdout(&out).contains("nothing to do"), "{}", stderr(&out));
+    let changed = write_job(dir.path(), "changed.toml", &SMALL_JOB.replace("seed = 5", "seed = 6"));
+    let out = run_in(dir.path(), &["run", changed.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("different specification"), "{}", stderr(&out));
+    assert_eq!(results(dir.path(), "nrev.sqlite", "small").len(), 80);
+}
+
+const BIG_JOB: &str = r#"
+[study]
+name = "big"
+model = "quarter"
+solver = "exact"
+design = "monte_carlo"
+samples = 60000
+seed = 99
+
+[parameters]
+friction_n = { distribution = "uniform", low = 400.0, high = 600.0 }
+rotor_speed_deviation_pct = { distribution = "normal", mean = 0.0, std = 1.0 }
+forcing_n = { distribution = "uniform", low = 3000.0, high = 20000.0 }
+"#;
+
+fn count_results(dir: &Path, db: &str) -> usize {
+    let out = run_in(dir, &["query", "big", "--db", db, "--where", "status=ok", "--format", "csv"]);
+    if stderr(&out).contains("no study `big`") {
+        return 0; // the study and its samples are still being created
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    stdout(&out).lines().count().saturating_sub(1)
+}
+
+/// kill -9 mid-run, resume, and compare with an uninterrupted run; meanwhile readers
+/// query the database while it is being written.
+#[test]
+fn r3_sigkill_then_resume_equals_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "big.toml", BIG_JOB);
+    let job = job.to_str().unwrap();
+    let mut child = nrev()
+        .current_dir(dir.path())
+        .args(["run", job, "--db", "killed.sqlite", "--threads", "1", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until some results are committed, reading while the run writes.
+    let start = Instant::now();
+    let mut seen = 0;
+    while start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(300));
+        if dir.path().join("killed.sqlite").exists() {
+            let studies = run_in(dir.path(), &["studies", "--db", "killed.sqlite"]);
+            assert!(studies.status.success(), "reader blocked: {}", stderr(&studies));
+            seen = count_results(dir.path(), "killed.sqlite");
+            if seen > 2000 {
+                break;
+            }
+        }
+    }
+    assert!(seen > 2000, "the run made no progress");
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    let partial = count_results(dir.path(), "killed.sqlite");
+    assert!(partial < 60000, "killed too late to test resume ({partial})");
+    let resumed = run_in(dir.path(), &["run", job, "--db", "killed.sqlite", "--quiet"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    assert!(stdout(&resumed).contains("60000 total, 60000 ok, 0 failed, 0 pending"), "{}", stdout(&resumed));
+    assert!(stdout(&resumed).contains("run 2 of the study"), "{}", stdout(&resumed));
+    let clean = run_in(dir.path(), &["run", job, "--db", "clean.sqlite", "--quiet"]);
+    assert!(clean.status.success());
+    assert_eq!(results(dir.path(), "killed.sqlite", "big"), results(dir.path(), "clean.sqlite", "big"));
+}
