@@ -109,6 +109,12 @@ impl Failure {
 
 /// Parse the process arguments and run; errors print as `error: ...` with their chain.
 pub fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`nrev query ... | head`), as Unix tools do.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Quarter(args) => quarter::run(&args),

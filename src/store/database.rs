@@ -2,7 +2,7 @@
 
 use super::filter::Filter;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqliteSynchronous};
-use sqlx::{AssertSqlSafe, Connection, Row, SqliteConnection};
+use sqlx::{AssertSqlSafe, Connection, QueryBuilder, Row, SqliteConnection};
 use std::path::Path;
 use std::str::FromStr;
 use std::time::Duration;
@@ -122,6 +122,9 @@ pub struct ResultRow {
     pub wall_time_s: Option<f64>,
 }
 
+/// Rows per multi-row INSERT: 7 columns × 500 stays far below SQLite's 32766 parameters.
+const ROWS_PER_INSERT: usize = 500;
+
 const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 fn json_object(names: &[String], values: &[f64]) -> String {
@@ -229,13 +232,14 @@ impl Store {
         .bind(&provenance.host)
         .fetch_one(&mut *tx)
         .await?;
-        for (index, values) in inputs.enumerate() {
-            sqlx::query("INSERT INTO samples (study_id, sample_index, inputs) VALUES (?, ?, ?)")
-                .bind(id)
-                .bind(index as i64)
-                .bind(json_object(study.input_names, &values))
-                .execute(&mut *tx)
-                .await?;
+        let rows: Vec<(i64, String)> =
+            inputs.enumerate().map(|(index, values)| (index as i64, json_object(study.input_names, &values))).collect();
+        for chunk in rows.chunks(ROWS_PER_INSERT) {
+            let mut insert = QueryBuilder::new("INSERT INTO samples (study_id, sample_index, inputs) ");
+            insert.push_values(chunk, |mut row, (index, inputs)| {
+                row.push_bind(id).push_bind(*index).push_bind(inputs);
+            });
+            insert.build().execute(&mut *tx).await?;
         }
         tx.commit().await?;
         Ok(id)
@@ -311,24 +315,24 @@ impl Store {
     /// Store a batch of results in one `BEGIN IMMEDIATE` transaction.
     pub async fn write_results(&mut self, study: &StudyRow, run_id: i64, batch: &[SampleResult]) -> Result<(), sqlx::Error> {
         let mut tx = self.conn.begin_with("BEGIN IMMEDIATE").await?;
-        for result in batch {
-            let (status, outputs, error) = match &result.outcome {
-                Ok(values) => ("ok", Some(json_object(&study.output_names, values)), None),
-                Err(message) => ("failed", None, Some(message.as_str())),
-            };
-            sqlx::query(
-                "INSERT INTO results (study_id, sample_index, run_id, status, outputs, error, wall_time_s) \
-                 VALUES (?, ?, ?, ?, ?, ?, ?)",
-            )
-            .bind(study.id)
-            .bind(result.index as i64)
-            .bind(run_id)
-            .bind(status)
-            .bind(outputs)
-            .bind(error)
-            .bind(result.wall_time_s)
-            .execute(&mut *tx)
-            .await?;
+        for chunk in batch.chunks(ROWS_PER_INSERT) {
+            let mut insert = QueryBuilder::new(
+                "INSERT INTO results (study_id, sample_index, run_id, status, outputs, error, wall_time_s) ",
+            );
+            insert.push_values(chunk, |mut row, result| {
+                let (status, outputs, error) = match &result.outcome {
+                    Ok(values) => ("ok", Some(json_object(&study.output_names, values)), None),
+                    Err(message) => ("failed", None, Some(message.clone())),
+                };
+                row.push_bind(study.id)
+                    .push_bind(result.index as i64)
+                    .push_bind(run_id)
+                    .push_bind(status)
+                    .push_bind(outputs)
+                    .push_bind(error)
+                    .push_bind(result.wall_time_s);
+            });
+            insert.build().execute(&mut *tx).await?;
         }
         tx.commit().await
     }

@@ -9,7 +9,7 @@
 //!
 //! Starting from $c = 0$ the linear response ([`QuarterCase::linear_phasors`]) and
 //! $c_\text{eq}$ are updated in turn until $v_\text{rel}$ changes by less than the
-//! tolerance. For the quarter model the fixed point has the closed form
+//! tolerance, with Aitken's $\Delta^2$ extrapolation every two steps. For the quarter model the fixed point has the closed form
 //! $Z = \sqrt{F_z^2 - (4f_f/\pi)^2}/|k - (\mu+b)\omega^2|$, which the tests check; the
 //! iteration contracts with rate $(4 f_f/\pi F_z)^2$. When $F_z \le 4 f_f/\pi$ there is no
 //! sliding solution: $Z \to 0$, $c \to \infty$, the inerter is **locked** and the two
@@ -40,7 +40,7 @@ pub struct EquivalentParams {
 
 impl Default for EquivalentParams {
     fn default() -> Self {
-        Self { tolerance: 1e-12, max_iterations: 1_000_000, lock_fraction: 1e-12 }
+        Self { tolerance: 1e-10, max_iterations: 10_000, lock_fraction: 1e-12 }
     }
 }
 
@@ -69,22 +69,31 @@ pub fn steady_state(case: &QuarterCase, params: &EquivalentParams) -> Result<Equ
     if friction == 0.0 {
         return Ok(EquivalentSolution { damping_ns_per_m: Some(0.0), phasors, locked: false, iterations: 0, residual: 0.0 });
     }
+    // One step of the paper's iteration: v -> c_eq(v) -> v'.
+    let step = |v: f64| omega * case.linear_phasors(b, 4.0 * friction / (PI * v)).elongation_m.norm();
     let mut residual = f64::INFINITY;
-    for iteration in 1..=params.max_iterations {
-        damping = 4.0 * friction / (PI * velocity);
-        phasors = case.linear_phasors(b, damping);
-        let next = omega * phasors.elongation_m.norm();
-        residual = (next - velocity).abs() / next;
+    let mut iterations = 0;
+    while iterations + 2 <= params.max_iterations {
+        // Aitken's Δ² on two plain steps: the plain iteration contracts with rate
+        // (4 f_f / π F_z)², which tends to 1 near the locking threshold.
+        let (v1, v2) = (step(velocity), step(step(velocity)).max(0.0));
+        iterations += 2;
+        let curvature = v2 - 2.0 * v1 + velocity;
+        let accelerated = velocity - (v1 - velocity).powi(2) / curvature;
+        let next = if curvature != 0.0 && accelerated.is_finite() && accelerated >= 0.0 { accelerated } else { v2 };
+        residual = (next - velocity).abs() / next.max(f64::MIN_POSITIVE);
         velocity = next;
-        if velocity < params.lock_fraction * free_velocity {
+        if velocity <= params.lock_fraction * free_velocity {
             let rigid = LinearPhasors {
                 elongation_m: Complex64::new(0.0, 0.0),
                 airframe_accel_mps2: Complex64::new(case.locked_accel_mps2(), 0.0),
             };
-            return Ok(EquivalentSolution { damping_ns_per_m: None, phasors: rigid, locked: true, iterations: iteration, residual });
+            return Ok(EquivalentSolution { damping_ns_per_m: None, phasors: rigid, locked: true, iterations, residual });
         }
         if residual < params.tolerance {
-            return Ok(EquivalentSolution { damping_ns_per_m: Some(damping), phasors, locked: false, iterations: iteration, residual });
+            damping = 4.0 * friction / (PI * velocity);
+            phasors = case.linear_phasors(b, damping);
+            return Ok(EquivalentSolution { damping_ns_per_m: Some(damping), phasors, locked: false, iterations, residual });
         }
     }
     Err(Error::NotConverged { solver: "equivalent damping", iterations: params.max_iterations, residual })
@@ -112,6 +121,19 @@ mod tests {
             let z = sol.phasors.elongation_m.norm();
             assert!(!sol.locked);
             assert!((z - closed).abs() < 1e-9 * closed, "{fg} {ff}: {z} vs {closed}");
+        }
+    }
+
+    /// Right at the locking threshold F_z = 4 f_f/π the plain iteration crawls; the
+    /// accelerated one still converges (or locks) within its budget on both sides.
+    #[test]
+    fn converges_next_to_the_locking_threshold() {
+        let threshold_fg = 4.0 * 500.0 / PI * 4.0 * 7.0 / 6.0;
+        for factor in [1.0 - 1e-4, 1.0 + 1e-4, 1.0 + 1e-5] {
+            let c = case(threshold_fg * factor, 500.0, 20.0);
+            let sol = steady_state(&c, &EquivalentParams::default()).unwrap();
+            assert_eq!(sol.locked, factor < 1.0, "{factor}");
+            assert!(sol.iterations < 1000, "{factor}: {} iterations", sol.iterations);
         }
     }
 
