@@ -4,15 +4,12 @@
 //! core. The peer, an event-driven scipy integration, is `benches/peer/quarter_scipy.py`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nrev::physics::quarter::{OperatingPoint, QuarterCase, QuarterModel};
+use nrev::physics::quarter::{QuarterCase, QuarterModel};
 use nrev::physics::response::{Solver, evaluate};
 use std::hint::black_box;
 
 fn case(forcing_n: f64) -> QuarterCase {
-    let model = QuarterModel::default();
-    let b = model.tuned_inertance_kg().expect("Table 1 is valid");
-    let point = OperatingPoint { forcing_n, friction_n: 500.0, excitation_hz: 20.0, inertance_kg: b };
-    QuarterCase::new(model, point).expect("Table 1 is valid")
+    QuarterCase::tuned(QuarterModel::default(), forcing_n, 500.0, 20.0).expect("Table 1 is valid")
 }
 
 fn steady_state(c: &mut Criterion) {

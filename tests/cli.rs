@@ -273,20 +273,13 @@ fn r3_changed_spec_under_the_same_name_is_refused() {
     assert_eq!(results(dir.path(), "nrev.sqlite", "small").len(), 80);
 }
 
-const BIG_JOB: &str = r#"
-[study]
-name = "big"
-model = "quarter"
-solver = "exact"
-design = "monte_carlo"
-samples = 60000
-seed = 99
-
-[parameters]
-friction_n = { distribution = "uniform", low = 400.0, high = 600.0 }
-rotor_speed_deviation_pct = { distribution = "normal", mean = 0.0, std = 1.0 }
-forcing_n = { distribution = "uniform", low = 3000.0, high = 20000.0 }
-"#;
+/// The small job, grown to a run long enough to be killed in the middle.
+fn big_job() -> String {
+    SMALL_JOB
+        .replace("name = \"small\"", "name = \"big\"")
+        .replace("design = \"latin_hypercube\"", "design = \"monte_carlo\"")
+        .replace("samples = 40", "samples = 50000")
+}
 
 fn count_results(dir: &Path, db: &str) -> usize {
     let out = run_in(dir, &["query", "big", "--db", db, "--where", "status=ok", "--format", "csv"]);
@@ -302,7 +295,7 @@ fn count_results(dir: &Path, db: &str) -> usize {
 #[test]
 fn r3_sigkill_then_resume_equals_an_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
-    let job = write_job(dir.path(), "big.toml", BIG_JOB);
+    let job = write_job(dir.path(), "big.toml", &big_job());
     let job = job.to_str().unwrap();
     let mut child = nrev()
         .current_dir(dir.path())
@@ -329,10 +322,10 @@ fn r3_sigkill_then_resume_equals_an_uninterrupted_run() {
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
     let partial = count_results(dir.path(), "killed.sqlite");
-    assert!(partial < 60000, "killed too late to test resume ({partial})");
+    assert!(partial < 100000, "killed too late to test resume ({partial})");
     let resumed = run_in(dir.path(), &["run", job, "--db", "killed.sqlite", "--quiet"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));
-    assert!(stdout(&resumed).contains("60000 total, 60000 ok, 0 failed, 0 pending"), "{}", stdout(&resumed));
+    assert!(stdout(&resumed).contains("100000 total, 100000 ok, 0 failed, 0 pending"), "{}", stdout(&resumed));
     assert!(stdout(&resumed).contains("run 2 of the study"), "{}", stdout(&resumed));
     let clean = run_in(dir.path(), &["run", job, "--db", "clean.sqlite", "--quiet"]);
     assert!(clean.status.success());

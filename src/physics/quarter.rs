@@ -145,6 +145,12 @@ impl QuarterCase {
         Ok(case)
     }
 
+    /// `model` with the inerter tuned to its blade-passage frequency (Eq. 3).
+    pub fn tuned(model: QuarterModel, forcing_n: f64, friction_n: f64, excitation_hz: f64) -> Result<Self> {
+        let inertance_kg = model.tuned_inertance_kg()?;
+        Self::new(model, OperatingPoint { forcing_n, friction_n, excitation_hz, inertance_kg })
+    }
+
     /// Quarter gearbox mass $M_g = m_g/4$ (kg).
     pub fn gearbox_kg(&self) -> f64 {
         self.model.gearbox_mass_kg / 4.0

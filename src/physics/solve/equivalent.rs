@@ -102,12 +102,10 @@ pub fn steady_state(case: &QuarterCase, params: &EquivalentParams) -> Result<Equ
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::quarter::{OperatingPoint, QuarterModel};
+    use crate::physics::quarter::QuarterModel;
 
     fn case(forcing_n: f64, friction_n: f64, excitation_hz: f64) -> QuarterCase {
-        let b = QuarterModel::default().tuned_inertance_kg().unwrap();
-        let point = OperatingPoint { forcing_n, friction_n, excitation_hz, inertance_kg: b };
-        QuarterCase::new(QuarterModel::default(), point).unwrap()
+        QuarterCase::tuned(QuarterModel::default(), forcing_n, friction_n, excitation_hz).unwrap()
     }
 
     #[test]

@@ -257,13 +257,11 @@ fn golden_max(h: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::quarter::{OperatingPoint, QuarterModel};
+    use crate::physics::quarter::QuarterModel;
     use crate::physics::solve::reference::TwoMass;
 
     fn case(forcing_n: f64, friction_n: f64, excitation_hz: f64) -> QuarterCase {
-        let b = QuarterModel::default().tuned_inertance_kg().unwrap();
-        let point = OperatingPoint { forcing_n, friction_n, excitation_hz, inertance_kg: b };
-        QuarterCase::new(QuarterModel::default(), point).unwrap()
+        QuarterCase::tuned(QuarterModel::default(), forcing_n, friction_n, excitation_hz).unwrap()
     }
 
     fn solve(c: &QuarterCase) -> ExactSteadyState {
