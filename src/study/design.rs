@@ -13,6 +13,11 @@
 //!   $\pi_d$ per dimension and a seeded jitter $\xi$;
 //! - `sobol`: Owen-scrambled Sobol (sobol_burley, up to $2^{16}$ points and 256
 //!   dimensions), taken at the centre of its $2^{-24}$ cell so that $u$ is never 0 or 1.
+//! - `saltelli`: base point $k$ of a $2d$-dimensional scrambled Sobol sequence gives
+//!   $A_k$ (its first $d$ coordinates) and $B_k$ (the last $d$); the $d + 2$ consecutive
+//!   points $j = k(d+2) + r$ are $A_k$ ($r = 0$), $B_k$ ($r = 1$) and $A_B^{(i)}$, $A_k$
+//!   with coordinate $i$ taken from $B_k$ ($r = 2 + i$), as Saltelli et al. (2010) use for
+//!   first-order and total indices ([`saltelli_role`]).
 //!
 //! Each $u$ is mapped through the parameter's quantile function
 //! ([`super::distribution`]).
@@ -35,6 +40,28 @@ pub struct Plan {
     n_cells: u64,
     /// Per random dimension, the Latin-hypercube stratum of each point.
     strata: Vec<Vec<u32>>,
+}
+
+/// What point `j` of a Saltelli cell is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SaltelliRole {
+    /// Matrix $A$.
+    A,
+    /// Matrix $B$.
+    B,
+    /// $A_B^{(i)}$: $A$ with column $i$ from $B$.
+    Mixed(usize),
+}
+
+/// Base point and role of point `j` of a Saltelli cell with `n_random` random inputs.
+pub fn saltelli_role(j: u64, n_random: usize) -> (u64, SaltelliRole) {
+    let block = n_random as u64 + 2;
+    let role = match j % block {
+        0 => SaltelliRole::A,
+        1 => SaltelliRole::B,
+        r => SaltelliRole::Mixed(r as usize - 2),
+    };
+    (j / block, role)
 }
 
 /// SplitMix64 finaliser: a well-mixed 64-bit hash of `x`.
@@ -76,16 +103,20 @@ impl Plan {
             })
             .collect();
         let n_cells = grid_sizes.iter().try_fold(1u64, |acc, &n| acc.checked_mul(n as u64)).ok_or("too many grid cells")?;
-        let n = spec.samples_per_cell;
+        let n = match spec.design {
+            Design::Saltelli => spec.samples_per_cell * (n_random as u64 + 2),
+            _ => spec.samples_per_cell,
+        };
         if n_cells.checked_mul(n).is_none_or(|total| total > i64::MAX as u64) {
             return Err("too many samples".into());
         }
-        if spec.design == Design::Sobol {
-            if n > 1 << 16 {
-                return Err(format!("sobol designs support at most 65536 samples per cell, got {n}"));
+        if matches!(spec.design, Design::Sobol | Design::Saltelli) {
+            let dims = if spec.design == Design::Saltelli { 2 * n_random } else { n_random };
+            if spec.samples_per_cell > 1 << 16 {
+                return Err(format!("{} designs support at most 65536 points per cell, got {}", spec.design.name(), spec.samples_per_cell));
             }
-            if n_random > sobol_burley::NUM_DIMENSIONS as usize {
-                return Err(format!("sobol designs support at most {} random inputs", sobol_burley::NUM_DIMENSIONS));
+            if dims > sobol_burley::NUM_DIMENSIONS as usize {
+                return Err(format!("{} designs support at most {} Sobol dimensions", spec.design.name(), sobol_burley::NUM_DIMENSIONS));
             }
         }
         let strata = if spec.design == Design::LatinHypercube {
@@ -139,17 +170,25 @@ impl Plan {
                     (self.strata[dim][j as usize] as f64 + open_unit(&mut r)) / self.samples_per_cell as f64
                 })
                 .collect(),
-            Design::Sobol => {
-                let scramble = (mix(self.seed) >> 32) as u32;
+            Design::Sobol => (0..d).map(|dim| self.sobol(j, dim)).collect(),
+            Design::Saltelli => {
+                let (base, role) = saltelli_role(j, d);
                 (0..d)
                     .map(|dim| {
-                        let u = sobol_burley::sample(j as u32, dim as u32, scramble) as f64;
-                        let cell = 1.0 / (1u64 << 24) as f64;
-                        ((u / cell).floor() + 0.5) * cell
+                        let from_b = role == SaltelliRole::B || role == SaltelliRole::Mixed(dim);
+                        self.sobol(base, if from_b { d + dim } else { dim })
                     })
                     .collect()
             }
         }
+    }
+
+    /// Coordinate `dim` of scrambled Sobol point `j`, at the centre of its $2^{-24}$ cell.
+    fn sobol(&self, j: u64, dim: usize) -> f64 {
+        let scramble = (mix(self.seed) >> 32) as u32;
+        let u = sobol_burley::sample(j as u32, dim as u32, scramble) as f64;
+        let cell = 1.0 / (1u64 << 24) as f64;
+        ((u / cell).floor() + 0.5) * cell
     }
 
     /// Inputs of sample `index` (< [`Plan::len`]), in the order of [`Plan::names`].
@@ -217,6 +256,19 @@ mod tests {
             let mean = draws.iter().sum::<f64>() / 64.0;
             assert!((mean - 500.0).abs() < 25.0, "{design}: mean {mean}");
             assert!(draws.iter().all(|x| x.is_finite()));
+        }
+    }
+
+    #[test]
+    fn saltelli_blocks_mix_one_column_each() {
+        let p = plan(&format!("{HEAD}design = \"saltelli\"\nsamples = 8\n[parameters]\nfriction_n = {{ distribution = \"uniform\", low = 0.0, high = 1.0 }}\nforcing_n = {{ distribution = \"uniform\", low = 0.0, high = 1.0 }}\n"));
+        assert_eq!(p.len(), 8 * 4);
+        for k in 0..8 {
+            let (a, b) = (p.inputs(4 * k), p.inputs(4 * k + 1));
+            assert_ne!(a, b);
+            // names are sorted: forcing_n (0), friction_n (1)
+            assert_eq!(p.inputs(4 * k + 2), vec![b[0], a[1]]);
+            assert_eq!(p.inputs(4 * k + 3), vec![a[0], b[1]]);
         }
     }
 

@@ -6,7 +6,7 @@
 //! name = "paper_fig13"        # identifies the study in the database
 //! model = "quarter"           # the model evaluated per sample
 //! solver = "exact"            # exact | equivalent
-//! design = "factorial"        # factorial | monte_carlo | latin_hypercube | sobol
+//! design = "factorial"        # factorial | monte_carlo | latin_hypercube | sobol | saltelli
 //! seed = 13                   # all randomness derives from it
 //! samples = 1000              # per grid cell, for the sampling designs
 //! outputs = ["ratio_h1"]      # optional: outputs to keep (default: all)
@@ -66,6 +66,9 @@ pub enum Design {
     LatinHypercube,
     /// Owen-scrambled Sobol sequence (sobol_burley).
     Sobol,
+    /// Saltelli's scheme for Sobol sensitivity indices: `samples` base points, each
+    /// evaluated as $A$, $B$ and $A_B^{(i)}$ for every random input $i$ ($d + 2$ samples).
+    Saltelli,
 }
 
 impl Design {
@@ -76,6 +79,7 @@ impl Design {
             Design::MonteCarlo => "monte_carlo",
             Design::LatinHypercube => "latin_hypercube",
             Design::Sobol => "sobol",
+            Design::Saltelli => "saltelli",
         }
     }
 }
@@ -270,9 +274,6 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
     if name.is_empty() || name.contains(char::is_whitespace) {
         return Err(at(raw.study.name.span(), "study.name", "must be a non-empty name without spaces".into()));
     }
-    if raw.study.seed > i64::MAX as u64 {
-        return Err(at(raw.study.name.span(), "study.seed", format!("must be at most {}", i64::MAX)));
-    }
     let mut parameters = BTreeMap::new();
     for (key, spanned) in &raw.parameters {
         let path = format!("parameters.{key}");
@@ -289,7 +290,7 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
         }
         (Design::Factorial, None) if has_random => {
             let (key, p) = raw.parameters.iter().find(|(k, _)| matches!(parameters[*k], Parameter::Random(_))).expect("has_random");
-            return Err(at(p.span(), &format!("parameters.{key}"), "a distribution needs a sampling design (monte_carlo, latin_hypercube or sobol)".into()));
+            return Err(at(p.span(), &format!("parameters.{key}"), "a distribution needs a sampling design (monte_carlo, latin_hypercube, sobol or saltelli)".into()));
         }
         (Design::Factorial, None) => 1,
         (design, None) => {
@@ -428,5 +429,49 @@ fn key_at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
         ("", Some(k)) => k.to_string(),
         (h, Some(k)) => format!("{h}.{k}"),
         (h, None) => h.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const JOB: &str = "[study]\nname = \"t\"\nmodel = \"quarter\"\ndesign = \"monte_carlo\"\nsamples = 10\nseed = 1\n\
+                       [parameters]\nfriction_n = { distribution = \"normal\", mean = 500.0, std = 50.0 }\n\
+                       forcing_n = { grid = [5000.0, 10000.0] }\n[report]\ngroup_by = [\"forcing_n\"]\n";
+
+    #[test]
+    fn reads_a_job_and_hashes_what_matters() {
+        let spec = parse("job.toml", JOB).unwrap();
+        assert_eq!(spec.samples_per_cell, 10);
+        assert_eq!(spec.outputs.len(), crate::physics::response::OUTPUT_NAMES.len());
+        assert!(matches!(spec.parameters["forcing_n"], Parameter::Grid(ref v) if v.len() == 2));
+        let cosmetic = parse("job.toml", &JOB.replace("group_by = [\"forcing_n\"]", "group_by = []")).unwrap();
+        assert_eq!(spec.spec_hash, cosmetic.spec_hash);
+        let changed = parse("job.toml", &JOB.replace("std = 50.0", "std = 51.0")).unwrap();
+        assert_ne!(spec.spec_hash, changed.spec_hash);
+    }
+
+    #[test]
+    fn conflicting_and_misplaced_settings_are_errors() {
+        let both = JOB.replace("[report]", "excitation_hz = 20.0\nrotor_speed_deviation_pct = 1.0\n[report]");
+        assert!(parse("j", &both).unwrap_err().message.contains("same quantity"));
+        let factorial = JOB.replace("design = \"monte_carlo\"", "design = \"factorial\"").replace("samples = 10\n", "");
+        assert!(parse("j", &factorial).unwrap_err().message.contains("sampling design"));
+        let stray = JOB.replace("mean = 500.0", "mean = 500.0, high = 3.0");
+        assert!(parse("j", &stray).unwrap_err().message.contains("does not take `high`"));
+    }
+
+    proptest! {
+        /// Mangled job files never panic the reader; errors always carry a line.
+        #[test]
+        fn mangled_jobs_never_panic(cut in 0usize..400, insert in "[\\[\\]={}\",.a-z0-9 \n]{0,6}") {
+            let at = cut.min(JOB.len());
+            let mangled = format!("{}{}{}", &JOB[..at], insert, &JOB[at..]);
+            if let Err(e) = parse("m.toml", &mangled) {
+                prop_assert!(e.to_string().starts_with("m.toml:"));
+            }
+        }
     }
 }

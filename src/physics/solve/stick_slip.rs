@@ -221,7 +221,7 @@ impl FrictionOscillator {
         };
         // Accelerations below this are round-off of an exactly zero start (breakaway).
         let accel_noise = 1e-12 * (self.force_n + self.friction_n) / self.mass_kg;
-        let (mut left, (mut phi_left, mut dphi_left)) = (seg.t0_s, phi(seg.t0_s));
+        let (mut left, mut dphi_left) = (seg.t0_s, phi(seg.t0_s).1);
         while left < seg.t1_s {
             let right = (left + step).min(seg.t1_s);
             let (phi_right, dphi_right) = phi(right);
@@ -235,9 +235,8 @@ impl FrictionOscillator {
                     return Some(self.refine_zero(&phi, left, t_min));
                 }
             }
-            (left, phi_left, dphi_left) = (right, phi_right, dphi_right);
+            (left, dphi_left) = (right, dphi_right);
         }
-        let _ = phi_left;
         None
     }
 
