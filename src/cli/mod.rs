@@ -6,6 +6,7 @@
 mod export;
 mod quarter;
 mod query;
+mod report;
 mod run;
 mod studies;
 mod table;
@@ -35,6 +36,10 @@ enum Command {
     Query(query::QueryArgs),
     /// Write every sample of a study to a CSV or Parquet file.
     Export(export::ExportArgs),
+    /// Write a study's report (statistics, intervals, sensitivity, plots) to a folder.
+    Report(report::ReportArgs),
+    /// Report how two studies differ.
+    Compare(report::CompareArgs),
 }
 
 /// The `--db` default.
@@ -122,6 +127,8 @@ pub fn main() -> ExitCode {
         Command::Studies(args) => studies::run(&args),
         Command::Query(args) => query::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Report(args) => report::run_report(&args),
+        Command::Compare(args) => report::run_compare(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,6 @@
 //! A study's samples and results as one polars [`DataFrame`]: `sample_index`, `status`,
-//! one `f64` column per input, one nullable `f64` column per output, `error`,
-//! `wall_time_s`. Written to CSV or Parquet by [`write`].
+//! one `f64` column per input, one nullable `f64` column per output (except outputs that
+//! echo an input of the same name), `error`, `wall_time_s`. Written to CSV or Parquet by [`write`].
 
 use crate::store::{ResultRow, StudyRow};
 use polars::prelude::*;
@@ -26,6 +26,10 @@ pub fn results_frame(study: &StudyRow, rows: &[ResultRow]) -> PolarsResult<DataF
         columns.push(Column::new(name.as_str().into(), rows.iter().map(|r| r.inputs[k]).collect::<Vec<f64>>()));
     }
     for (k, name) in study.output_names.iter().enumerate() {
+        // Outputs that echo an input (`excitation_hz`, `inertance_kg` when given) equal it.
+        if study.input_names.contains(name) {
+            continue;
+        }
         let values: Vec<Option<f64>> = rows.iter().map(|r| r.outputs.as_ref().map(|o| o[k])).collect();
         columns.push(Column::new(name.as_str().into(), values));
     }

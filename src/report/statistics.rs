@@ -22,7 +22,7 @@ pub fn summarize(frame: &DataFrame, group_by: &[String], outputs: &[String]) -> 
         .group_by(groups.clone())
         .agg([len().cast(DataType::UInt32).alias("failed")]);
     let mut parts = Vec::with_capacity(outputs.len());
-    for output in outputs {
+    for (rank, output) in outputs.iter().enumerate() {
         let o = || col(output.as_str());
         let mut aggs = vec![
             o().count().cast(DataType::UInt32).alias("count"),
@@ -36,7 +36,7 @@ pub fn summarize(frame: &DataFrame, group_by: &[String], outputs: &[String]) -> 
         aggs.push(o().max().alias("max"));
         let ok = frame.clone().lazy().filter(col("status").eq(lit("ok")));
         let stats = if groups.is_empty() { ok.select(aggs) } else { ok.group_by(groups.clone()).agg(aggs) };
-        parts.push(stats.with_column(lit(output.as_str()).alias("output")));
+        parts.push(stats.with_columns([lit(output.as_str()).alias("output"), lit(rank as u32).alias("output_rank")]));
     }
     let mut all = concat(&parts, UnionArgs::default())?;
     all = if groups.is_empty() {
@@ -48,9 +48,9 @@ pub fn summarize(frame: &DataFrame, group_by: &[String], outputs: &[String]) -> 
     };
     let mut order: Vec<Expr> = groups.clone();
     order.extend(["output", "count", "failed", "mean", "std", "min", "p05", "p50", "p95", "p99", "max"].map(col));
-    let by: Vec<PlSmallStr> = group_by.iter().map(|g| g.as_str().into()).collect();
-    let sorted = if by.is_empty() { all } else { all.sort(by, SortMultipleOptions::default().with_maintain_order(true)) };
-    sorted.select(order).collect()
+    let mut by: Vec<PlSmallStr> = group_by.iter().map(|g| g.as_str().into()).collect();
+    by.push("output_rank".into());
+    all.sort(by, SortMultipleOptions::default().with_maintain_order(true)).select(order).collect()
 }
 
 #[cfg(test)]

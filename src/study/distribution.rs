@@ -59,6 +59,18 @@ pub enum Distribution {
     },
 }
 
+impl std::fmt::Display for Distribution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Uniform { low, high } => write!(f, "uniform({low}, {high})"),
+            Self::Normal { mean, std } => write!(f, "normal(mean {mean}, std {std})"),
+            Self::TruncatedNormal { mean, std, low, high } => write!(f, "normal(mean {mean}, std {std}) on [{low}, {high}]"),
+            Self::LogNormal { mu, sigma } => write!(f, "lognormal(mu {mu}, sigma {sigma})"),
+            Self::Triangular { low, mode, high } => write!(f, "triangular({low}, {mode}, {high})"),
+        }
+    }
+}
+
 fn finite(values: &[(&str, f64)]) -> Result<(), String> {
     match values.iter().find(|(_, v)| !v.is_finite()) {
         Some((k, v)) => Err(format!("`{k}` must be finite, got {v}")),

@@ -1,0 +1,149 @@
+//! A study read back for reporting: its stored row, its job re-read from the stored
+//! text, and every sample with its result.
+
+use crate::store::{ResultRow, StudyRow};
+use crate::study::design::{SaltelliRole, saltelli_role};
+use crate::study::spec::{self, Design, Parameter, StudySpec};
+use std::collections::BTreeMap;
+
+/// Everything a report needs about one study.
+#[derive(Debug, Clone)]
+pub struct StudyData {
+    /// The stored study.
+    pub study: StudyRow,
+    /// Its job, parsed from the stored text.
+    pub spec: StudySpec,
+    /// Every sample, by index.
+    pub rows: Vec<ResultRow>,
+}
+
+/// A group of samples sharing the values of the grouping inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Group {
+    /// `name = value` pairs, in grouping order.
+    pub key: Vec<(String, f64)>,
+    /// Row positions in [`StudyData::rows`].
+    pub rows: Vec<usize>,
+}
+
+impl Group {
+    /// Readable label, `friction_n=500, forcing_n=2000` (or `all samples`).
+    pub fn label(&self) -> String {
+        if self.key.is_empty() {
+            return "all samples".into();
+        }
+        self.key.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(", ")
+    }
+}
+
+/// `name = value` with the symbol and unit engineers use, for legends.
+fn pretty(name: &str, value: f64) -> String {
+    match name {
+        "friction_n" => format!("f_f = {value} N"),
+        "forcing_n" => format!("f_g = {} kN", value / 1e3),
+        "rotor_speed_deviation_pct" => format!("ΔΩ = {value} %"),
+        "excitation_hz" => format!("{value} Hz"),
+        "inertance_detuning_pct" => format!("Δb = {value} %"),
+        "inertance_kg" => format!("b = {value} kg"),
+        "strut_stiffness_n_per_m" => format!("k = {value:.3e} N/m"),
+        other => format!("{other} = {value}"),
+    }
+}
+
+impl Group {
+    /// Legend label with symbols and units (`f_f = 500 N, f_g = 2 kN`).
+    pub fn legend(&self) -> String {
+        if self.key.is_empty() {
+            return "all samples".into();
+        }
+        self.key.iter().map(|(n, v)| pretty(n, *v)).collect::<Vec<_>>().join(", ")
+    }
+}
+
+impl StudyData {
+    /// Bundle a stored study with its rows.
+    pub fn new(study: StudyRow, rows: Vec<ResultRow>) -> anyhow::Result<Self> {
+        let spec = spec::parse(&format!("stored job of study {}", study.name), &study.spec_toml)?;
+        Ok(Self { study, spec, rows })
+    }
+
+    /// Values of input `name` per row, if it is an input.
+    pub fn input(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.study.input_names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r.inputs[k]).collect())
+    }
+
+    /// Values of output `name` per row (`None` for failed or pending samples).
+    pub fn output(&self, name: &str) -> Option<Vec<Option<f64>>> {
+        let k = self.study.output_names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r.outputs.as_ref().map(|o| o[k])).collect())
+    }
+
+    /// Whether `name` is a stored output.
+    pub fn has_output(&self, name: &str) -> bool {
+        self.study.output_names.iter().any(|n| n == name)
+    }
+
+    /// Inputs set by a grid of more than one value.
+    pub fn grid_inputs(&self) -> Vec<String> {
+        self.spec
+            .parameters
+            .iter()
+            .filter(|(_, p)| matches!(p, Parameter::Grid(v) if v.len() > 1))
+            .map(|(n, _)| n.clone())
+            .collect()
+    }
+
+    /// Inputs drawn from a distribution.
+    pub fn random_inputs(&self) -> Vec<String> {
+        self.spec.parameters.iter().filter(|(_, p)| matches!(p, Parameter::Random(_))).map(|(n, _)| n.clone()).collect()
+    }
+
+    /// Split the rows by the values of `inputs` (all rows in one group when empty).
+    pub fn groups(&self, inputs: &[String]) -> Vec<Group> {
+        let columns: Vec<Vec<f64>> = inputs.iter().filter_map(|n| self.input(n)).collect();
+        let mut map: BTreeMap<Vec<u64>, Group> = BTreeMap::new();
+        for i in 0..self.rows.len() {
+            let values: Vec<f64> = columns.iter().map(|c| c[i]).collect();
+            // Order groups by value: map the f64 bits to an order-preserving integer.
+            let key: Vec<u64> = values.iter().map(|v| v.to_bits() ^ (((v.to_bits() as i64) >> 63) as u64 | 1 << 63)).collect();
+            map.entry(key)
+                .or_insert_with(|| Group { key: inputs.iter().cloned().zip(values.iter().copied()).collect(), rows: Vec::new() })
+                .rows
+                .push(i);
+        }
+        map.into_values().collect()
+    }
+
+    /// Rows that are independent draws of the input distribution: all of them, except
+    /// for a Saltelli design, where only the A and B points are.
+    pub fn independent_rows(&self) -> Vec<usize> {
+        match self.spec.design {
+            Design::Saltelli => {
+                let per_cell = self.per_cell();
+                let d = self.random_inputs().len();
+                (0..self.rows.len())
+                    .filter(|&i| {
+                        let j = self.rows[i].index % per_cell;
+                        matches!(saltelli_role(j, d).1, SaltelliRole::A | SaltelliRole::B)
+                    })
+                    .collect()
+            }
+            _ => (0..self.rows.len()).collect(),
+        }
+    }
+
+    /// Samples per grid cell.
+    pub fn per_cell(&self) -> u64 {
+        match self.spec.design {
+            Design::Saltelli => self.spec.samples_per_cell * (self.random_inputs().len() as u64 + 2),
+            _ => self.spec.samples_per_cell,
+        }
+    }
+
+    /// Count of rows with each status.
+    pub fn status_counts(&self) -> (u64, u64, u64) {
+        let count = |s: &str| self.rows.iter().filter(|r| r.status == s).count() as u64;
+        (count("ok"), count("failed"), count("pending"))
+    }
+}
