@@ -13,10 +13,9 @@
 
 use super::document::{Block, Document};
 use super::exceedance::{Threshold, exceedances};
-use super::figures::axis_label;
+use super::figures::ecdf_of;
 use super::frame::{Format, write};
 use super::intervals::Z95;
-use super::plot::{Figure, Series, Style};
 use super::study_data::StudyData;
 use super::study_report::{KEY_OUTPUTS, cell, provenance_rows, thresholds};
 use crate::study::spec::Parameter;
@@ -103,7 +102,7 @@ pub fn write_comparison(a: &StudyData, b: &StudyData, runs: (u64, u64), extra: &
     doc.push(Block::Paragraph(format!("Means with the Welch 95% interval of the difference ({na} − {nb}); P95 of each.")));
     let mut table = Vec::new();
     let (mut col_out, mut col_ma, mut col_mb, mut col_d, mut col_lo, mut col_hi) = (vec![], vec![], vec![], vec![], vec![], vec![]);
-    let mut ecdf_series = Vec::new();
+    let mut ecdf_samples = Vec::new();
     for output in KEY_OUTPUTS.iter().filter(|o| a.has_output(o) && b.has_output(o)) {
         let (Some(ma), Some(mb)) = (moments(a, output), moments(b, output)) else { continue };
         let (d, lo, hi) = welch_difference((ma.0, ma.1, ma.2), (mb.0, mb.1, mb.2));
@@ -123,11 +122,7 @@ pub fn write_comparison(a: &StudyData, b: &StudyData, runs: (u64, u64), extra: &
         col_lo.push(lo);
         col_hi.push(hi);
         if *output == "ratio_h1" {
-            for (name, values) in [(na, &ma.3), (nb, &mb.3)] {
-                let n = values.len() as f64;
-                let points = values.iter().enumerate().flat_map(|(k, &x)| [(x, k as f64 / n), (x, (k + 1) as f64 / n)]).collect();
-                ecdf_series.push(Series::new(name.clone(), points, Style::Line));
-            }
+            ecdf_samples = vec![(na.clone(), ma.3.clone()), (nb.clone(), mb.3.clone())];
         }
     }
     doc.push(Block::Table(
@@ -179,14 +174,7 @@ pub fn write_comparison(a: &StudyData, b: &StudyData, runs: (u64, u64), extra: &
         ));
     }
 
-    if ecdf_series.len() == 2 {
-        let figure = Figure {
-            title: format!("ratio_h1: {na} vs {nb}"),
-            x_label: axis_label("ratio_h1"),
-            y_label: "Cumulative probability".into(),
-            series: ecdf_series,
-            ..Default::default()
-        };
+    if let Some(figure) = ecdf_of(format!("ratio_h1: {na} vs {nb}"), "ratio_h1", ecdf_samples) {
         figure.save(&out_dir.join("compare_ecdf_ratio_h1"))?;
         doc.push(Block::Figure { stem: "compare_ecdf_ratio_h1".into(), caption: "Empirical distributions of ratio_h1".into() });
         files.extend(["compare_ecdf_ratio_h1.png", "compare_ecdf_ratio_h1.svg"].map(|f| out_dir.join(f)));

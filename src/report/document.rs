@@ -89,8 +89,8 @@ impl Document {
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>\n\
              body {{ font-family: 'DejaVu Sans', Helvetica, Arial, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }}\n\
              table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }}\n\
-             th, td {{ border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }}\n\
-             th {{ background: #f0f0f0; }} td:first-child, th:first-child {{ text-align: left; }}\n\
+             th, td {{ border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; overflow-wrap: anywhere; }}\n\
+             th {{ background: #f0f0f0; }} table {{ max-width: 100%; }}\n\
              figure {{ margin: 1em 0 2em; }} figure svg {{ width: 100%; height: auto; border: 1px solid #eee; }}\n\
              figcaption {{ font-style: italic; color: #555; }}\n</style>\n</head>\n<body>\n<h1>{}</h1>\n",
             escape(&self.title),

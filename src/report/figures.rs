@@ -157,29 +157,34 @@ pub fn detuning(data: &StudyData) -> Option<Figure> {
 /// Empirical CDF of `output` per group (at most 8 groups drawn).
 pub fn ecdf(data: &StudyData, output: &str, groups: &[Group]) -> Option<Figure> {
     let column = data.output(output)?;
+    let samples = groups
+        .iter()
+        .take(8)
+        .map(|g| (g.legend(), g.rows.iter().filter_map(|&i| column[i]).collect()))
+        .collect();
+    ecdf_of(format!("Distribution of {output}"), output, samples)
+}
+
+/// Empirical CDFs of named samples of `output`; a logarithmic x axis when the values
+/// are positive and span more than 50×.
+pub fn ecdf_of(title: String, output: &str, samples: Vec<(String, Vec<f64>)>) -> Option<Figure> {
     let mut series = Vec::new();
-    let mut all = Vec::new();
-    for group in groups.iter().take(8) {
-        let mut v: Vec<f64> = group.rows.iter().filter_map(|&i| column[i]).collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (name, mut v) in samples {
         if v.is_empty() {
             continue;
         }
         v.sort_by(f64::total_cmp);
-        all.extend(v.iter().copied());
+        (lo, hi) = (lo.min(v[0]), hi.max(v[v.len() - 1]));
         let n = v.len() as f64;
-        let mut points = Vec::with_capacity(2 * v.len());
-        for (k, &x) in v.iter().enumerate() {
-            points.push((x, k as f64 / n));
-            points.push((x, (k + 1) as f64 / n));
-        }
-        series.push(Series::new(group.legend(), points, Style::Line));
+        let points = v.iter().enumerate().flat_map(|(k, &x)| [(x, k as f64 / n), (x, (k + 1) as f64 / n)]).collect();
+        series.push(Series::new(name, points, Style::Line));
     }
-    let (lo, hi) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
     if series.is_empty() {
         return None;
     }
     Some(Figure {
-        title: format!("Distribution of {output}"),
+        title,
         x_label: axis_label(output),
         y_label: "Cumulative probability".into(),
         x_log: lo > 0.0 && hi / lo > 50.0,
