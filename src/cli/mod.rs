@@ -4,10 +4,12 @@
 //! parameters out of range), 3 a study finished with failed samples.
 
 mod export;
+mod merge;
 mod quarter;
 mod query;
 mod report;
 mod run;
+mod slurm;
 mod studies;
 mod table;
 
@@ -40,6 +42,11 @@ enum Command {
     Report(report::ReportArgs),
     /// Report how two studies differ.
     Compare(report::CompareArgs),
+    /// Merge shard databases (from `run --shard`) into one.
+    Merge(merge::MergeArgs),
+    /// Run a study on a Slurm cluster as a job array of shards plus a merge job.
+    #[command(subcommand)]
+    Slurm(slurm::SlurmCommand),
 }
 
 /// The `--db` default.
@@ -129,6 +136,8 @@ pub fn main() -> ExitCode {
         Command::Export(args) => export::run(&args),
         Command::Report(args) => report::run_report(&args),
         Command::Compare(args) => report::run_compare(&args),
+        Command::Merge(args) => merge::run(&args),
+        Command::Slurm(command) => slurm::run(&command),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

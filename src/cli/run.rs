@@ -2,7 +2,7 @@
 //! parallel, store every result, print a summary.
 
 use super::{Failure, database_arg, open_store, provenance, runtime};
-use crate::store::{NewStudy, SampleResult, Store, StudyRow};
+use crate::store::{NewStudy, SampleResult, Shard, Store, StudyRow};
 use crate::study::design::Plan;
 use crate::study::model::SampleModel;
 use crate::study::{runner, spec};
@@ -27,6 +27,9 @@ pub struct RunArgs {
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
+    /// Run only shard K of N (samples whose index is K modulo N), into a database of its own.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
 }
 
 /// Results per transaction at most, and the longest a result waits to be committed.
@@ -35,6 +38,7 @@ const BATCH_WAIT: Duration = Duration::from_millis(200);
 
 /// Run `nrev run`. Exit code 3 when the study has failed samples.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
+    let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(|e| Failure::input(anyhow::anyhow!(e)))?;
     let spec = spec::load(&args.job).map_err(Failure::input)?;
     let plan = Plan::new(&spec).map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.job.display())))?;
     let threads = match args.threads {
@@ -44,7 +48,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     };
     runtime()?.block_on(async {
         let mut store = open_store(&args.db).await?;
-        let study = find_or_create(&mut store, &spec, &plan, &args.db).await?;
+        let study = find_or_create(&mut store, &spec, &plan, shard, &args.db).await?;
         let status = store.status(study.id).await.map_err(Failure::runtime)?;
         if status.pending == 0 {
             println!(
@@ -56,9 +60,8 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
             );
             return finish(status.failed);
         }
-        let inputs = store.sample_inputs(&study).await.map_err(Failure::runtime)?;
-        let pending = store.pending_indices(study.id).await.map_err(Failure::runtime)?;
-        let work: Vec<(u64, Vec<f64>)> = pending.iter().map(|&i| (i, inputs[i as usize].clone())).collect();
+        let work = store.pending_inputs(&study).await.map_err(Failure::runtime)?;
+        let n_pending = work.len();
         let command = std::env::args().collect::<Vec<_>>().join(" ");
         let run_id = store.start_run(study.id, &provenance(), threads, &command).await.map_err(Failure::runtime)?;
         let model = SampleModel::new(spec.quarter, spec.solver, &plan.names, &spec.outputs);
@@ -81,16 +84,17 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         store.finish_run(study.id, run_id).await.map_err(Failure::runtime)?;
         let status = store.status(study.id).await.map_err(Failure::runtime)?;
         let elapsed = started.elapsed().as_secs_f64();
-        println!("study {} (id {}) in {}", study.name, study.id, args.db.display());
+        let part = study.shard.map(|s| format!(", shard {s}")).unwrap_or_default();
+        println!("study {} (id {}{part}) in {}", study.name, study.id, args.db.display());
         println!(
             "  samples: {} total, {} ok, {} failed, {} pending",
             study.n_samples, status.ok, status.failed, status.pending
         );
         println!(
             "  this run: {} samples in {:.2} s ({:.0} samples/s) on {} threads, run {} of the study",
-            pending.len(),
+            n_pending,
             elapsed,
-            pending.len() as f64 / elapsed.max(1e-9),
+            n_pending as f64 / elapsed.max(1e-9),
             threads,
             status.runs
         );
@@ -110,9 +114,25 @@ fn finish(failed: u64) -> Result<(), Failure> {
     }
 }
 
-async fn find_or_create(store: &mut Store, spec: &spec::StudySpec, plan: &Plan, db: &std::path::Path) -> Result<StudyRow, Failure> {
+async fn find_or_create(
+    store: &mut Store,
+    spec: &spec::StudySpec,
+    plan: &Plan,
+    shard: Option<Shard>,
+    db: &std::path::Path,
+) -> Result<StudyRow, Failure> {
     for _ in 0..2 {
         if let Some(existing) = store.find_study(&spec.name).await.map_err(Failure::runtime)? {
+            if existing.shard != shard {
+                let describe = |s: Option<Shard>| s.map_or_else(|| "the whole study".to_string(), |s| format!("shard {s}"));
+                return Err(Failure::input(anyhow::anyhow!(
+                    "{} holds {} of study `{}`, this run asks for {}: use one database per shard",
+                    db.display(),
+                    describe(existing.shard),
+                    spec.name,
+                    describe(shard)
+                )));
+            }
             if existing.spec_hash != spec.spec_hash {
                 return Err(Failure::input(anyhow::anyhow!(
                     "study `{}` already exists in {} with a different specification (stored hash {}, job hash {}); \
@@ -136,7 +156,9 @@ async fn find_or_create(store: &mut Store, spec: &spec::StudySpec, plan: &Plan, 
             input_names: &plan.names,
             output_names: &spec.outputs,
         };
-        match store.create_study(&new, &provenance(), (0..plan.len() as usize).map(|i| plan.inputs(i as u64))).await {
+        let samples: Vec<(u64, Vec<f64>)> =
+            (0..plan.len()).filter(|&i| shard.is_none_or(|s| s.contains(i))).map(|i| (i, plan.inputs(i))).collect();
+        match store.create_study(&new, &provenance(), shard, samples.into_iter()).await {
             Ok(_) => continue,
             // Another process created it first: read it back on the next pass.
             Err(sqlx::Error::Database(e)) if e.is_unique_violation() => continue,

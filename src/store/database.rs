@@ -9,7 +9,7 @@ use std::time::Duration;
 
 /// An open results database (one connection).
 pub struct Store {
-    conn: SqliteConnection,
+    pub(super) conn: SqliteConnection,
 }
 
 /// Who computed something, where and with which build.
@@ -77,6 +77,41 @@ pub struct StudyRow {
     pub finished_at: Option<String>,
     /// Provenance at creation.
     pub provenance: Provenance,
+    /// `Some(shard)` when this database holds one shard of the study.
+    pub shard: Option<Shard>,
+}
+
+/// Shard `index` of `count` (0-based): the samples whose index is `index` modulo `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, `0..count`.
+    pub index: u64,
+    /// How many shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// Parse `K/N` with `0 <= K < N`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (k, n) = text.split_once('/').ok_or_else(|| format!("--shard '{text}': expected K/N, e.g. 3/16"))?;
+        let parse = |v: &str| v.trim().parse::<u64>().map_err(|_| format!("--shard '{text}': `{v}` is not a whole number"));
+        let (index, count) = (parse(k)?, parse(n)?);
+        if count == 0 || index >= count {
+            return Err(format!("--shard '{text}': needs 0 <= K < N"));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether sample `index` belongs to this shard.
+    pub fn contains(&self, sample_index: u64) -> bool {
+        sample_index % self.count == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
 }
 
 /// Progress of a study.
@@ -168,7 +203,7 @@ impl Store {
         Ok(Self { conn })
     }
 
-    fn study_from_row(row: &sqlx::sqlite::SqliteRow) -> Result<StudyRow, sqlx::Error> {
+    pub(super) fn study_from_row(row: &sqlx::sqlite::SqliteRow) -> Result<StudyRow, sqlx::Error> {
         Ok(StudyRow {
             id: row.try_get("id")?,
             name: row.try_get("name")?,
@@ -188,6 +223,10 @@ impl Store {
                 git_revision: row.try_get("git_revision")?,
                 host: row.try_get("host")?,
             },
+            shard: match (row.try_get::<Option<i64>, _>("shard_index")?, row.try_get::<Option<i64>, _>("shard_count")?) {
+                (Some(index), Some(count)) => Some(Shard { index: index as u64, count: count as u64 }),
+                _ => None,
+            },
         })
     }
 
@@ -203,19 +242,21 @@ impl Store {
         rows.iter().map(Self::study_from_row).collect()
     }
 
-    /// Create a study and all its samples in one transaction; returns its id.
+    /// Create a study and its samples (`(index, inputs)`, all of them or one shard's) in
+    /// one transaction; returns its id.
     pub async fn create_study(
         &mut self,
         study: &NewStudy<'_>,
         provenance: &Provenance,
-        inputs: impl ExactSizeIterator<Item = Vec<f64>>,
+        shard: Option<Shard>,
+        inputs: impl ExactSizeIterator<Item = (u64, Vec<f64>)>,
     ) -> Result<i64, sqlx::Error> {
         let mut tx = self.conn.begin_with("BEGIN IMMEDIATE").await?;
         let n_samples = inputs.len() as i64;
         let id: i64 = sqlx::query_scalar(AssertSqlSafe(format!(
             "INSERT INTO studies (name, spec_toml, spec_hash, seed, model, solver, design, n_samples, input_names, \
-             output_names, created_at, nrev_version, git_revision, host) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, {NOW}, ?, ?, ?) RETURNING id"
+             output_names, created_at, nrev_version, git_revision, host, shard_index, shard_count) \
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, {NOW}, ?, ?, ?, ?, ?) RETURNING id"
         )))
         .bind(study.name)
         .bind(study.spec_toml)
@@ -230,10 +271,12 @@ impl Store {
         .bind(&provenance.nrev_version)
         .bind(&provenance.git_revision)
         .bind(&provenance.host)
+        .bind(shard.map(|s| s.index as i64))
+        .bind(shard.map(|s| s.count as i64))
         .fetch_one(&mut *tx)
         .await?;
         let rows: Vec<(i64, String)> =
-            inputs.enumerate().map(|(index, values)| (index as i64, json_object(study.input_names, &values))).collect();
+            inputs.map(|(index, values)| (index as i64, json_object(study.input_names, &values))).collect();
         for chunk in rows.chunks(ROWS_PER_INSERT) {
             let mut insert = QueryBuilder::new("INSERT INTO samples (study_id, sample_index, inputs) ");
             insert.push_values(chunk, |mut row, (index, inputs)| {
@@ -265,27 +308,20 @@ impl Store {
     pub async fn finish_run(&mut self, study_id: i64, run_id: i64) -> Result<(), sqlx::Error> {
         let mut tx = self.conn.begin_with("BEGIN IMMEDIATE").await?;
         sqlx::query(AssertSqlSafe(format!("UPDATE runs SET finished_at = {NOW} WHERE id = ?"))).bind(run_id).execute(&mut *tx).await?;
+        Self::mark_finished_if_complete(&mut tx, study_id).await?;
+        tx.commit().await
+    }
+
+    pub(super) async fn mark_finished_if_complete(conn: &mut SqliteConnection, study_id: i64) -> Result<(), sqlx::Error> {
         sqlx::query(AssertSqlSafe(format!(
             "UPDATE studies SET finished_at = {NOW} WHERE id = ? AND finished_at IS NULL AND NOT EXISTS \
              (SELECT 1 FROM samples s LEFT JOIN results r USING (study_id, sample_index) \
               WHERE s.study_id = studies.id AND r.status IS NULL)"
         )))
         .bind(study_id)
-        .execute(&mut *tx)
+        .execute(&mut *conn)
         .await?;
-        tx.commit().await
-    }
-
-    /// Indices of the samples of `study_id` that have no result yet, ascending.
-    pub async fn pending_indices(&mut self, study_id: i64) -> Result<Vec<u64>, sqlx::Error> {
-        let rows: Vec<i64> = sqlx::query_scalar(
-            "SELECT s.sample_index FROM samples s LEFT JOIN results r USING (study_id, sample_index) \
-             WHERE s.study_id = ? AND r.status IS NULL ORDER BY s.sample_index",
-        )
-        .bind(study_id)
-        .fetch_all(&mut self.conn)
-        .await?;
-        Ok(rows.into_iter().map(|i| i as u64).collect())
+        Ok(())
     }
 
     /// Counts of ok, failed and pending samples.
@@ -337,13 +373,16 @@ impl Store {
         tx.commit().await
     }
 
-    /// Inputs of every sample of a study, by index.
-    pub async fn sample_inputs(&mut self, study: &StudyRow) -> Result<Vec<Vec<f64>>, sqlx::Error> {
-        let rows: Vec<String> = sqlx::query_scalar("SELECT inputs FROM samples WHERE study_id = ? ORDER BY sample_index")
-            .bind(study.id)
-            .fetch_all(&mut self.conn)
-            .await?;
-        rows.iter().map(|text| from_json_object(&study.input_names, text)).collect()
+    /// Inputs of the pending samples of a study, by index.
+    pub async fn pending_inputs(&mut self, study: &StudyRow) -> Result<Vec<(u64, Vec<f64>)>, sqlx::Error> {
+        let rows: Vec<(i64, String)> = sqlx::query_as(
+            "SELECT s.sample_index, s.inputs FROM samples s LEFT JOIN results r USING (study_id, sample_index) \
+             WHERE s.study_id = ? AND r.status IS NULL ORDER BY s.sample_index",
+        )
+        .bind(study.id)
+        .fetch_all(&mut self.conn)
+        .await?;
+        rows.iter().map(|(i, text)| Ok((*i as u64, from_json_object(&study.input_names, text)?))).collect()
     }
 
     /// Samples of `study` matching every filter, by index, at most `limit`.

@@ -10,7 +10,9 @@
 //! Async stays inside this module and the CLI.
 
 mod filter;
+mod merge;
 mod database;
 
 pub use filter::{Filter, FilterError};
-pub use database::{NewStudy, Provenance, ResultRow, SampleResult, Store, StudyRow, StudyStatus};
+pub use database::{NewStudy, Provenance, ResultRow, SampleResult, Shard, Store, StudyRow, StudyStatus};
+pub use merge::MergeOutcome;
