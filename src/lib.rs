@@ -6,6 +6,7 @@
 //!
 //! - [`physics`]: the inerter device, the quarter-helicopter model (paper Eq. 6–9) and the
 //!   friction solvers (exact stick–slip, equivalent damping).
+//! - [`ident`]: bench campaigns, kinematics from noisy displacement, calibration.
 //! - [`study`]: job files, designs, the parallel runner.
 //! - [`store`]: the SQLite results database.
 //! - [`report`]: polars frames and exports.
@@ -17,6 +18,7 @@
 #![deny(missing_docs)]
 
 pub mod cli;
+pub mod ident;
 pub mod physics;
 pub mod report;
 pub mod store;

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 a failure while running, 2 bad input (arguments, files,
 //! parameters out of range), 3 a study finished with failed samples.
 
+mod bench;
 mod export;
 mod merge;
 mod quarter;
@@ -47,6 +48,9 @@ enum Command {
     /// Run a study on a Slurm cluster as a job array of shards plus a merge job.
     #[command(subcommand)]
     Slurm(slurm::SlurmCommand),
+    /// Bench recordings: calibrate inertance and friction (paper §2).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
 }
 
 /// The `--db` default.
@@ -138,6 +142,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => report::run_compare(&args),
         Command::Merge(args) => merge::run(&args),
         Command::Slurm(command) => slurm::run(&command),
+        Command::Bench(command) => bench::run(&command),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! Reports on studies: polars frames, statistics with confidence intervals, sensitivity,
 //! plots, and the documents (`report.md`, `report.html`) that gather them.
 
+pub mod bench_figures;
 pub mod compare;
 pub mod document;
 pub mod exceedance;

@@ -29,7 +29,7 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Drawing style.
     pub style: Style,
-    /// Optional band or error bar (x, lo, hi) drawn with the series.
+    /// Optional (x, lo, hi): a shaded band for lines, error bars for points and bars.
     pub band: Vec<(f64, f64, f64)>,
 }
 
@@ -120,8 +120,9 @@ impl Figure {
     /// Write `stem.png` and `stem.svg`.
     pub fn save(&self, stem: &Path) -> anyhow::Result<()> {
         register_font();
-        let png = stem.with_extension("png");
-        let svg = stem.with_extension("svg");
+        // Appended, not `with_extension`: stems may contain dots (`f0.2hz`).
+        let png = std::path::PathBuf::from(format!("{}.png", stem.display()));
+        let svg = std::path::PathBuf::from(format!("{}.svg", stem.display()));
         self.draw(BitMapBackend::new(&png, (1000, 600)).into_drawing_area())
             .map_err(|e| anyhow::anyhow!("drawing {}: {e}", png.display()))?;
         self.draw(SVGBackend::new(&svg, (1000, 600)).into_drawing_area())
@@ -188,7 +189,10 @@ impl Figure {
         let n_series = self.series.len().max(1) as f64;
         for (k, s) in self.series.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
-            if !s.band.is_empty() && s.style != Style::Bars {
+            if s.style == Style::Points {
+                // Points carry error bars rather than a band.
+                chart.draw_series(s.band.iter().map(|&(x, lo, hi)| PathElement::new(vec![(x, lo), (x, hi)], color.stroke_width(1))))?;
+            } else if !s.band.is_empty() && s.style != Style::Bars {
                 let mut outline: Vec<(f64, f64)> = s.band.iter().map(|b| (b.0, b.2)).collect();
                 outline.extend(s.band.iter().rev().map(|b| (b.0, b.1)));
                 chart.draw_series([Polygon::new(outline, color.mix(0.18).filled())])?;

@@ -1,0 +1,216 @@
+//! Calibration of a bench campaign against the inerter model of Eq. (5):
+//!
+//! $$ f = b\,\Delta\ddot x + f_f\,\mathrm{sign}(\Delta\dot x) $$
+//!
+//! (the load cell reads the force the device transmits; the sign convention of the
+//! paper's Eq. (5) folds into the sign of $f$). For each recording the kinematics come
+//! from [`super::signal`]; $b$ and $f_f$ are then fitted by linear least squares on all
+//! samples (the "sign fit" of §2.2 is the $f_f$ column). Intervals:
+//!
+//! - per recording: OLS, $\hat\beta \pm 1.96\,\hat\sigma\sqrt{(X^TX)^{-1}_{jj}}$;
+//! - per configuration: the pooled fit over its recordings, with the wider of the pooled
+//!   OLS interval and the between-recording interval
+//!   $\bar\beta \pm t_{0.975,m-1}\,s_\beta/\sqrt m$ over its $m$ recordings (OLS alone is
+//!   optimistic when residuals are correlated in time).
+//!
+//! Samples within 1% of the peak speed of a velocity reversal are left out of fits and
+//! NRMSE: the friction direction is undefined there, and one sample of the wrong sign
+//! costs $2f_f$ of residual.
+//!
+//! NRMSE is the RMS of the force residual divided by the RMS of the force about its mean:
+//! per recording for the **nominal** parameters of `campaign.toml`, per configuration
+//! for the fitted ones.
+
+use super::campaign::{Campaign, NominalModel, Recording};
+use super::least_squares;
+use super::signal::{Kinematics, kinematics};
+use serde::Serialize;
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+const Z95: f64 = 1.959_963_984_540_054;
+
+/// One recording's calibration. Field names are the JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingFit {
+    /// File.
+    pub file: String,
+    /// Configuration.
+    pub config: String,
+    /// Dominant frequency (Hz).
+    pub frequency_hz: f64,
+    /// Displacement amplitude (m).
+    pub amplitude_m: f64,
+    /// Fitted friction (N).
+    pub friction_n: f64,
+    /// Its 95% interval.
+    pub friction_ci95: [f64; 2],
+    /// Fitted inertance (kg).
+    pub inertance_kg: f64,
+    /// Its 95% interval.
+    pub inertance_ci95: [f64; 2],
+    /// NRMSE of the nominal model.
+    pub nrmse: f64,
+    /// Derivative method (`harmonic` or `savitzky_golay`).
+    pub kinematics: &'static str,
+    /// Force amplitude, measured: half the 0.5–99.5% range (N).
+    pub force_amplitude_n: f64,
+    /// Warnings about the record.
+    pub warnings: Vec<String>,
+}
+
+/// One configuration's calibration. Field names are the JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConfigFit {
+    /// Name.
+    pub name: String,
+    /// Fitted inertance (kg).
+    pub inertance_kg: f64,
+    /// Its 95% interval.
+    pub inertance_ci95: [f64; 2],
+    /// Fitted friction (N).
+    pub friction_n: f64,
+    /// Its 95% interval.
+    pub friction_ci95: [f64; 2],
+    /// NRMSE of the fitted model over all its recordings.
+    pub nrmse: f64,
+    /// Nominal inertance from campaign.toml (kg).
+    pub nominal_inertance_kg: f64,
+    /// Recordings used.
+    pub n_recordings: usize,
+}
+
+/// The calibration of a campaign.
+#[derive(Debug, Clone, Serialize)]
+pub struct Calibration {
+    /// Per configuration.
+    pub configs: Vec<ConfigFit>,
+    /// Per recording.
+    pub recordings: Vec<RecordingFit>,
+    /// Kinematics per recording (same order), for plots.
+    #[serde(skip)]
+    pub kinematics: Vec<Kinematics>,
+}
+
+struct Fit {
+    beta: [f64; 2],
+    half_width: [f64; 2],
+}
+
+fn sign(v: f64) -> f64 {
+    if v > 0.0 { 1.0 } else if v < 0.0 { -1.0 } else { 0.0 }
+}
+
+/// OLS of force on [acceleration, sign(velocity)].
+fn fit(samples: &[(f64, f64, f64)]) -> anyhow::Result<Fit> {
+    let a: Vec<f64> = samples.iter().map(|s| s.0).collect();
+    let s: Vec<f64> = samples.iter().map(|s| sign(s.1)).collect();
+    let y: Vec<f64> = samples.iter().map(|s| s.2).collect();
+    let (beta, inv) = least_squares::solve(&[a.clone(), s.clone()], &y)
+        .ok_or_else(|| anyhow::anyhow!("the motion does not separate inertia from friction (no acceleration or no reversal)"))?;
+    let rss: f64 = (0..y.len()).map(|i| (y[i] - beta[0] * a[i] - beta[1] * s[i]).powi(2)).sum();
+    let sigma2 = rss / (y.len().saturating_sub(2).max(1)) as f64;
+    Ok(Fit { beta: [beta[0], beta[1]], half_width: [Z95 * (sigma2 * inv[0][0]).sqrt(), Z95 * (sigma2 * inv[1][1]).sqrt()] })
+}
+
+fn nrmse(force: &[f64], predicted: impl Iterator<Item = f64>) -> f64 {
+    let mean = force.iter().sum::<f64>() / force.len() as f64;
+    let spread = (force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / force.len() as f64).sqrt();
+    let residual = (force.iter().zip(predicted).map(|(f, p)| (f - p).powi(2)).sum::<f64>() / force.len() as f64).sqrt();
+    residual / spread
+}
+
+/// Half the 0.5–99.5% range of `values`.
+pub fn robust_amplitude(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| sorted[((q * (sorted.len() - 1) as f64).round()) as usize];
+    0.5 * (at(0.995) - at(0.005))
+}
+
+/// Fraction of the peak speed below which a sample counts as at a reversal.
+const REVERSAL_FRACTION: f64 = 0.01;
+
+/// (acceleration, velocity, force) of the samples away from velocity reversals.
+fn samples(recording: &Recording, k: &Kinematics) -> Vec<(f64, f64, f64)> {
+    let peak = k.velocity_mps.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (0..recording.force_n.len())
+        .filter(|&i| k.velocity_mps[i].abs() > REVERSAL_FRACTION * peak)
+        .map(|i| (k.accel_mps2[i], k.velocity_mps[i], recording.force_n[i]))
+        .collect()
+}
+
+/// Calibrate every recording and configuration of `campaign`.
+pub fn calibrate(campaign: &Campaign) -> anyhow::Result<Calibration> {
+    let mut recordings = Vec::new();
+    let mut all_kinematics = Vec::new();
+    for r in &campaign.recordings {
+        let k = kinematics(&r.time_s, &r.displacement_m);
+        let used = samples(r, &k);
+        let f = fit(&used).map_err(|e| anyhow::anyhow!("{}: {e}", r.file))?;
+        let config = campaign.configs.iter().find(|c| c.name == r.config).expect("configs are checked when loading");
+        let nominal_friction = if campaign.model == NominalModel::InerterCoulomb { campaign.friction_n } else { 0.0 };
+        let force: Vec<f64> = used.iter().map(|s| s.2).collect();
+        let predicted = used.iter().map(|s| config.inertance_kg * s.0 + nominal_friction * sign(s.1));
+        recordings.push(RecordingFit {
+            file: r.file.clone(),
+            config: r.config.clone(),
+            frequency_hz: k.frequency_hz,
+            amplitude_m: k.amplitude_m,
+            friction_n: f.beta[1],
+            friction_ci95: [f.beta[1] - f.half_width[1], f.beta[1] + f.half_width[1]],
+            inertance_kg: f.beta[0],
+            inertance_ci95: [f.beta[0] - f.half_width[0], f.beta[0] + f.half_width[0]],
+            nrmse: nrmse(&force, predicted),
+            kinematics: match k.method {
+                super::signal::Method::Harmonic => "harmonic",
+                super::signal::Method::SavitzkyGolay => "savitzky_golay",
+            },
+            force_amplitude_n: robust_amplitude(&r.force_n),
+            warnings: r.warnings.clone(),
+        });
+        all_kinematics.push(k);
+    }
+    let mut configs = Vec::new();
+    for config in &campaign.configs {
+        let members: Vec<usize> = (0..campaign.recordings.len()).filter(|&i| campaign.recordings[i].config == config.name).collect();
+        if members.is_empty() {
+            continue;
+        }
+        let pooled: Vec<(f64, f64, f64)> = members.iter().flat_map(|&i| samples(&campaign.recordings[i], &all_kinematics[i])).collect();
+        let f = fit(&pooled).map_err(|e| anyhow::anyhow!("config {}: {e}", config.name))?;
+        let between = |pick: fn(&RecordingFit) -> f64| -> f64 {
+            let m = members.len();
+            if m < 2 {
+                return 0.0;
+            }
+            let values: Vec<f64> = members.iter().map(|&i| pick(&recordings[i])).collect();
+            let mean = values.iter().sum::<f64>() / m as f64;
+            let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (m - 1) as f64).sqrt();
+            let t = StudentsT::new(0.0, 1.0, (m - 1) as f64).map(|d| d.inverse_cdf(0.975)).unwrap_or(Z95);
+            t * sd / (m as f64).sqrt()
+        };
+        let hw_b = f.half_width[0].max(between(|r| r.inertance_kg));
+        let hw_f = f.half_width[1].max(between(|r| r.friction_n));
+        let force: Vec<f64> = pooled.iter().map(|s| s.2).collect();
+        let predicted = pooled.iter().map(|s| f.beta[0] * s.0 + f.beta[1] * sign(s.1));
+        configs.push(ConfigFit {
+            name: config.name.clone(),
+            inertance_kg: f.beta[0],
+            inertance_ci95: [f.beta[0] - hw_b, f.beta[0] + hw_b],
+            friction_n: f.beta[1],
+            friction_ci95: [f.beta[1] - hw_f, f.beta[1] + hw_f],
+            nrmse: nrmse(&force, predicted),
+            nominal_inertance_kg: config.inertance_kg,
+            n_recordings: members.len(),
+        });
+    }
+    Ok(Calibration { configs, recordings, kinematics: all_kinematics })
+}
+
+/// Force predicted for recording `i` by its configuration's fitted parameters.
+pub fn fitted_force(calibration: &Calibration, campaign: &Campaign, i: usize) -> Vec<f64> {
+    let r = &campaign.recordings[i];
+    let k = &calibration.kinematics[i];
+    let c = calibration.configs.iter().find(|c| c.name == r.config).expect("every recording's config is fitted");
+    (0..r.force_n.len()).map(|j| c.inertance_kg * k.accel_mps2[j] + c.friction_n * sign(k.velocity_mps[j])).collect()
+}

@@ -1,0 +1,235 @@
+//! Bench campaigns: a folder with `campaign.toml` and CSV recordings, read and checked.
+//!
+//! ```toml
+//! name = "rollvis"                  # optional, default: the folder name
+//! [nominal]
+//! model = "inerter_coulomb"         # force = b·a + f_f·sign(v)   (or "inertia": force = m·a)
+//! friction_n = 500.0
+//! [columns]                         # optional remapping and scaling
+//! time = "t"
+//! displacement = "position_m"
+//! force = "force_n"
+//! force_scale = 1.0
+//! displacement_scale = 1.0
+//! [[config]]
+//! name = "2-disc"
+//! inertance_kg = 1030.0             # nominal design value
+//! [[recording]]
+//! file = "2disc_5hz.csv"
+//! config = "2-disc"
+//! ```
+//!
+//! Each CSV has a header row with at least the time, displacement and force columns
+//! (by default `time_s,displacement_m,force_n`); other columns are ignored. Time must
+//! increase strictly; NaN or unparsable cells are errors naming file and row; gaps
+//! (a step over 1.5× the median) and clipped channels (over 1% of samples at the extreme
+//! value) are warnings.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// The nominal model of a campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NominalModel {
+    /// force = b·a + f_f·sign(v).
+    InerterCoulomb,
+    /// force = m·a.
+    Inertia,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCampaign {
+    name: Option<String>,
+    nominal: RawNominal,
+    #[serde(default)]
+    columns: Columns,
+    #[serde(rename = "config", default)]
+    configs: Vec<Config>,
+    #[serde(rename = "recording", default)]
+    recordings: Vec<RawRecording>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawNominal {
+    model: NominalModel,
+    #[serde(default)]
+    friction_n: Option<f64>,
+}
+
+/// Column names and scales of the CSV files.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Columns {
+    /// Time column (s after scaling).
+    pub time: String,
+    /// Displacement column.
+    pub displacement: String,
+    /// Force column.
+    pub force: String,
+    /// Factor to seconds.
+    pub time_scale: f64,
+    /// Factor to metres.
+    pub displacement_scale: f64,
+    /// Factor to newtons.
+    pub force_scale: f64,
+}
+
+impl Default for Columns {
+    fn default() -> Self {
+        Self {
+            time: "time_s".into(),
+            displacement: "displacement_m".into(),
+            force: "force_n".into(),
+            time_scale: 1.0,
+            displacement_scale: 1.0,
+            force_scale: 1.0,
+        }
+    }
+}
+
+/// A device configuration (e.g. number of discs).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Name.
+    pub name: String,
+    /// Nominal (design) inertance (kg).
+    pub inertance_kg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRecording {
+    file: String,
+    config: String,
+}
+
+/// One recording, loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// File name as listed.
+    pub file: String,
+    /// Its configuration.
+    pub config: String,
+    /// Time (s).
+    pub time_s: Vec<f64>,
+    /// Displacement of the driven terminal (m).
+    pub displacement_m: Vec<f64>,
+    /// Measured force (N).
+    pub force_n: Vec<f64>,
+    /// Non-fatal findings (gaps, clipping).
+    pub warnings: Vec<String>,
+}
+
+/// A loaded campaign.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    /// Name.
+    pub name: String,
+    /// Folder.
+    pub dir: PathBuf,
+    /// Nominal model.
+    pub model: NominalModel,
+    /// Nominal friction (N).
+    pub friction_n: f64,
+    /// Configurations.
+    pub configs: Vec<Config>,
+    /// Recordings.
+    pub recordings: Vec<Recording>,
+}
+
+/// Shortest recording accepted (samples).
+const MIN_SAMPLES: usize = 64;
+
+fn fail<T>(message: String) -> anyhow::Result<T> {
+    Err(anyhow::anyhow!(message))
+}
+
+/// Read and check the campaign in `dir`.
+pub fn load(dir: &Path) -> anyhow::Result<Campaign> {
+    let toml_path = dir.join("campaign.toml");
+    let text = std::fs::read_to_string(&toml_path).map_err(|e| anyhow::anyhow!("{}: {e}", toml_path.display()))?;
+    let raw: RawCampaign = toml::from_str(&text).map_err(|e| {
+        let line = e.span().map(|s| text[..s.start].lines().count().max(1)).unwrap_or(0);
+        anyhow::anyhow!("{}:{line}: {}", toml_path.display(), e.message())
+    })?;
+    let friction_n = match (raw.nominal.model, raw.nominal.friction_n) {
+        (NominalModel::InerterCoulomb, Some(f)) if f.is_finite() && f >= 0.0 => f,
+        (NominalModel::InerterCoulomb, Some(f)) => return fail(format!("{}: nominal.friction_n = {f} must be finite and >= 0", toml_path.display())),
+        (NominalModel::InerterCoulomb, None) => return fail(format!("{}: nominal.friction_n is needed by model inerter_coulomb", toml_path.display())),
+        (NominalModel::Inertia, _) => 0.0,
+    };
+    for c in &raw.configs {
+        if !(c.inertance_kg.is_finite() && c.inertance_kg > 0.0) {
+            return fail(format!("{}: config {}: inertance_kg = {} must be finite and > 0", toml_path.display(), c.name, c.inertance_kg));
+        }
+    }
+    if raw.recordings.is_empty() {
+        return fail(format!("{}: no [[recording]] entries", toml_path.display()));
+    }
+    let mut recordings = Vec::new();
+    for r in &raw.recordings {
+        if !raw.configs.iter().any(|c| c.name == r.config) {
+            return fail(format!("{}: recording {} names config `{}`, which no [[config]] defines", toml_path.display(), r.file, r.config));
+        }
+        recordings.push(read_recording(&dir.join(&r.file), &r.file, &r.config, &raw.columns)?);
+    }
+    let name = raw.name.unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into()));
+    Ok(Campaign { name, dir: dir.to_path_buf(), model: raw.nominal.model, friction_n, configs: raw.configs, recordings })
+}
+
+fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> anyhow::Result<Recording> {
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| anyhow::anyhow!("{}: empty file", path.display()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |wanted: &str| {
+        names.iter().position(|n| *n == wanted).ok_or_else(|| {
+            anyhow::anyhow!("{}: no column `{wanted}` in the header ({}); remap it in [columns]", path.display(), names.join(", "))
+        })
+    };
+    let (it, ix, iff) = (find(&columns.time)?, find(&columns.displacement)?, find(&columns.force)?);
+    let (mut t, mut x, mut f) = (Vec::new(), Vec::new(), Vec::new());
+    for (number, line) in lines {
+        let row = number + 1;
+        let cells: Vec<&str> = line.split(',').collect();
+        let get = |k: usize, what: &str| -> anyhow::Result<f64> {
+            let cell = cells.get(k).map(|c| c.trim()).ok_or_else(|| anyhow::anyhow!("{}:{row}: missing `{what}` cell", path.display()))?;
+            let v: f64 = cell.parse().map_err(|_| anyhow::anyhow!("{}:{row}: `{what}` = `{cell}` is not a number", path.display()))?;
+            if v.is_finite() { Ok(v) } else { Err(anyhow::anyhow!("{}:{row}: `{what}` is {v}", path.display())) }
+        };
+        let time = get(it, &columns.time)? * columns.time_scale;
+        if let Some(&last) = t.last() {
+            if time <= last {
+                return fail(format!("{}:{row}: time {time} s does not increase (previous {last} s): duplicated or unsorted rows", path.display()));
+            }
+        }
+        t.push(time);
+        x.push(get(ix, &columns.displacement)? * columns.displacement_scale);
+        f.push(get(iff, &columns.force)? * columns.force_scale);
+    }
+    if t.len() < MIN_SAMPLES {
+        return fail(format!("{}: {} samples, at least {MIN_SAMPLES} are needed", path.display(), t.len()));
+    }
+    let mut warnings = Vec::new();
+    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut sorted = steps.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    if let Some(k) = steps.iter().position(|&d| d > 1.5 * median) {
+        let gaps = steps.iter().filter(|&&d| d > 1.5 * median).count();
+        warnings.push(format!("{file}: {gaps} gaps in time (first after row {}: {:.3e} s for a {:.3e} s step); derivatives assume a uniform step", k + 2, steps[k], median));
+    }
+    steps.clear();
+    for (name, channel) in [("displacement", &x), ("force", &f)] {
+        let (lo, hi) = channel.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let at_extreme = channel.iter().filter(|&&v| v == lo || v == hi).count();
+        if hi > lo && at_extreme * 100 > channel.len() {
+            warnings.push(format!("{file}: {name} channel looks clipped ({at_extreme} samples at its extremes {lo} / {hi})"));
+        }
+    }
+    Ok(Recording { file: file.into(), config: config.into(), time_s: t, displacement_m: x, force_n: f, warnings })
+}

@@ -1,0 +1,58 @@
+//! Small dense least squares by the normal equations (Gauss–Jordan with partial
+//! pivoting): enough for the handful of unknowns of a harmonic or friction fit.
+
+/// Solve $\min\|X\beta - y\|$ for the columns `x` of the design matrix; returns $\beta$
+/// and $(X^TX)^{-1}$, or `None` when the columns are (numerically) dependent.
+pub fn solve(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    let p = x.len();
+    let mut a = vec![vec![0.0; 2 * p]; p];
+    let mut rhs = vec![0.0; p];
+    for i in 0..p {
+        for j in 0..p {
+            a[i][j] = x[i].iter().zip(&x[j]).map(|(u, v)| u * v).sum();
+        }
+        a[i][p + i] = 1.0;
+        rhs[i] = x[i].iter().zip(y).map(|(u, v)| u * v).sum();
+    }
+    let scale = (0..p).map(|i| a[i][i].abs()).fold(0.0, f64::max);
+    for col in 0..p {
+        let pivot = (col..p).max_by(|&r, &s| a[r][col].abs().total_cmp(&a[s][col].abs()))?;
+        if a[pivot][col].abs() <= 1e-13 * scale {
+            return None;
+        }
+        a.swap(col, pivot);
+        rhs.swap(col, pivot);
+        let d = a[col][col];
+        for v in a[col].iter_mut() {
+            *v /= d;
+        }
+        rhs[col] /= d;
+        for r in 0..p {
+            if r != col {
+                let factor = a[r][col];
+                if factor != 0.0 {
+                    for c in 0..2 * p {
+                        a[r][c] -= factor * a[col][c];
+                    }
+                    rhs[r] -= factor * rhs[col];
+                }
+            }
+        }
+    }
+    let inverse = a.iter().map(|row| row[p..].to_vec()).collect();
+    Some((rhs, inverse))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn recovers_a_line_exactly() {
+        let t: Vec<f64> = (0..10).map(|i| i as f64).collect();
+        let y: Vec<f64> = t.iter().map(|t| 3.0 - 2.0 * t).collect();
+        let (beta, inv) = super::solve(&[vec![1.0; 10], t], &y).unwrap();
+        assert!((beta[0] - 3.0).abs() < 1e-12 && (beta[1] + 2.0).abs() < 1e-12);
+        // (XᵀX)⁻¹ of [1, t] for t = 0..9: Var factor of the slope is 1/Σ(t - t̄)² = 1/82.5.
+        assert!((inv[1][1] - 1.0 / 82.5).abs() < 1e-12);
+        assert!(super::solve(&[vec![1.0; 3], vec![2.0; 3]], &[1.0, 2.0, 3.0]).is_none());
+    }
+}

@@ -1,0 +1,253 @@
+//! Kinematics of a recording: velocity and acceleration of the driven terminal from its
+//! noisy displacement, and its frequency and amplitude, all estimated from the signal.
+//!
+//! - **Frequency**: the peak of the Hann-windowed periodogram of the detrended
+//!   displacement (zero-padded FFT, rustfft), refined by a parabola through the three
+//!   bins around it.
+//! - **Periodic records**: displacement fitted by least squares with a linear trend and
+//!   harmonics 1–5 of that frequency. When the fit explains more than 99.5% of the
+//!   variance, velocity and acceleration are the fit's exact derivatives: noise on the
+//!   displacement (0.2 µm in the paper's rig) would otherwise be amplified by $1/\Delta t^2$.
+//!   The amplitude is that of the first harmonic.
+//! - **Other records** (random, swept, multi-sine): a cubic Savitzky–Golay filter,
+//!   window about 1/8 of the dominant period (at least 7 samples). At the edges, the
+//!   cubic fitted to the first (last) full window is differentiated at each edge sample.
+//!   The amplitude is half the 1–99% percentile range.
+
+use super::least_squares;
+use rustfft::{FftPlanner, num_complex::Complex};
+use std::f64::consts::TAU;
+
+/// Harmonics in the periodic fit.
+const N_HARMONICS: usize = 5;
+/// Fraction of variance above which a record counts as periodic.
+const PERIODIC_R2: f64 = 0.995;
+
+/// How the derivatives were obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Exact derivatives of a harmonic fit.
+    Harmonic,
+    /// Savitzky–Golay filtering.
+    SavitzkyGolay,
+}
+
+/// Kinematics of one record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kinematics {
+    /// Velocity (m/s).
+    pub velocity_mps: Vec<f64>,
+    /// Acceleration (m/s²).
+    pub accel_mps2: Vec<f64>,
+    /// Dominant frequency (Hz).
+    pub frequency_hz: f64,
+    /// Amplitude (m).
+    pub amplitude_m: f64,
+    /// Method used.
+    pub method: Method,
+}
+
+/// Median time step (s).
+pub fn median_step(time_s: &[f64]) -> f64 {
+    let mut steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    steps[steps.len() / 2]
+}
+
+/// Dominant frequency (Hz) of `x` sampled every `dt`.
+pub fn dominant_frequency(x: &[f64], dt: f64) -> f64 {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let size = (2 * n).next_power_of_two();
+    let mut buffer: Vec<Complex<f64>> = (0..size)
+        .map(|i| {
+            if i < n {
+                let w = 0.5 - 0.5 * (TAU * i as f64 / (n - 1) as f64).cos();
+                Complex::new((x[i] - mean) * w, 0.0)
+            } else {
+                Complex::new(0.0, 0.0)
+            }
+        })
+        .collect();
+    FftPlanner::new().plan_fft_forward(size).process(&mut buffer);
+    let power: Vec<f64> = buffer[..size / 2].iter().map(|c| c.norm_sqr()).collect();
+    let k = (2..power.len() - 1).max_by(|&a, &b| power[a].total_cmp(&power[b])).unwrap_or(1);
+    let (l, c, r) = (power[k - 1].max(1e-300).ln(), power[k].max(1e-300).ln(), power[k + 1].max(1e-300).ln());
+    let shift = if l - 2.0 * c + r != 0.0 { 0.5 * (l - r) / (l - 2.0 * c + r) } else { 0.0 };
+    (k as f64 + shift.clamp(-0.5, 0.5)) / (size as f64 * dt)
+}
+
+/// Velocity, acceleration, frequency and amplitude of a displacement record.
+pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
+    let dt = median_step(time_s);
+    let coarse = dominant_frequency(x, dt);
+    // The periodogram peak is good to a fraction of a bin; the harmonic fit needs better
+    // (a phase drift over the record ruins the derivatives): refine on the fit itself.
+    let bin = 1.0 / (2 * x.len()).next_power_of_two() as f64 / dt;
+    let frequency_hz = refine_frequency(time_s, x, coarse, bin);
+    if let Some(k) = harmonic(time_s, x, frequency_hz, N_HARMONICS) {
+        return k;
+    }
+    let period_samples = 1.0 / (frequency_hz * dt);
+    let half = ((period_samples / 16.0).round() as usize).max(3);
+    let (velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
+    let mut sorted = x.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| sorted[((q * (sorted.len() - 1) as f64).round()) as usize];
+    Kinematics { velocity_mps, accel_mps2, frequency_hz, amplitude_m: 0.5 * (at(0.99) - at(0.01)), method: Method::SavitzkyGolay }
+}
+
+/// Frequency in `[f - bin, f + bin]` whose single-harmonic fit leaves the least residual
+/// (golden-section search).
+fn refine_frequency(time_s: &[f64], x: &[f64], f: f64, bin: f64) -> f64 {
+    let residual = |freq: f64| harmonic_residual(time_s, x, freq, 1).unwrap_or(f64::INFINITY);
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = ((f - bin).max(0.5 * f), f + bin);
+    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
+    let (mut rc, mut rd) = (residual(c), residual(d));
+    for _ in 0..60 {
+        if rc < rd {
+            (b, d, rd) = (d, c, rc);
+            c = b - ratio * (b - a);
+            rc = residual(c);
+        } else {
+            (a, c, rc) = (c, d, rd);
+            d = a + ratio * (b - a);
+            rd = residual(d);
+        }
+        if b - a < 1e-10 * f {
+            break;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Least-squares fit of a trend and `n` harmonics of `frequency_hz`: coefficients and
+/// the fitted values.
+fn harmonic_fit(time_s: &[f64], x: &[f64], frequency_hz: f64, n: usize) -> Option<(Vec<f64>, Vec<f64>)> {
+    let w = TAU * frequency_hz;
+    let t0 = time_s[0];
+    let mut columns = vec![vec![1.0; x.len()], time_s.iter().map(|t| t - t0).collect()];
+    for h in 1..=n {
+        let hw = h as f64 * w;
+        columns.push(time_s.iter().map(|t| (hw * (t - t0)).cos()).collect());
+        columns.push(time_s.iter().map(|t| (hw * (t - t0)).sin()).collect());
+    }
+    let (beta, _) = least_squares::solve(&columns, x)?;
+    let fitted = (0..x.len()).map(|i| columns.iter().zip(&beta).map(|(c, b)| c[i] * b).sum()).collect();
+    Some((beta, fitted))
+}
+
+fn harmonic_residual(time_s: &[f64], x: &[f64], frequency_hz: f64, n: usize) -> Option<f64> {
+    let (_, fitted) = harmonic_fit(time_s, x, frequency_hz, n)?;
+    Some(x.iter().zip(&fitted).map(|(v, f): (&f64, &f64)| (v - f).powi(2)).sum())
+}
+
+fn harmonic(time_s: &[f64], x: &[f64], frequency_hz: f64, n: usize) -> Option<Kinematics> {
+    let (w, t0) = (TAU * frequency_hz, time_s[0]);
+    let (beta, fitted): (Vec<f64>, Vec<f64>) = harmonic_fit(time_s, x, frequency_hz, n)?;
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let total: f64 = x.iter().map(|v| (v - mean).powi(2)).sum();
+    let residual: f64 = x.iter().zip(&fitted).map(|(v, f)| (v - f).powi(2)).sum();
+    if total <= 0.0 || 1.0 - residual / total < PERIODIC_R2 {
+        return None;
+    }
+    let (mut velocity, mut accel) = (vec![beta[1]; x.len()], vec![0.0; x.len()]);
+    for h in 1..=n {
+        let (a, b, hw) = (beta[2 * h], beta[2 * h + 1], h as f64 * w);
+        for (i, t) in time_s.iter().enumerate() {
+            let (s, c) = (hw * (t - t0)).sin_cos();
+            velocity[i] += hw * (-a * s + b * c);
+            accel[i] -= hw * hw * (a * c + b * s);
+        }
+    }
+    Some(Kinematics {
+        velocity_mps: velocity,
+        accel_mps2: accel,
+        frequency_hz,
+        amplitude_m: beta[2].hypot(beta[3]),
+        method: Method::Harmonic,
+    })
+}
+
+/// First and second derivatives by a cubic Savitzky–Golay filter of half-width `half`.
+pub fn savitzky_golay(x: &[f64], dt: f64, half: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len();
+    let half = half.min((n - 1) / 2).max(2);
+    let width = 2 * half + 1;
+    // Cubic fitted on window samples at offsets u = -half..=half (in steps).
+    let fit = |start: usize| -> [f64; 4] {
+        let offsets: Vec<f64> = (0..width).map(|k| k as f64 - half as f64).collect();
+        let columns: Vec<Vec<f64>> = (0..4).map(|p| offsets.iter().map(|u| u.powi(p)).collect()).collect();
+        let y = &x[start..start + width];
+        let (beta, _) = least_squares::solve(&columns, y).expect("polynomial columns are independent");
+        [beta[0], beta[1], beta[2], beta[3]]
+    };
+    let derivatives = |c: [f64; 4], u: f64| ((c[1] + 2.0 * c[2] * u + 3.0 * c[3] * u * u) / dt, (2.0 * c[2] + 6.0 * c[3] * u) / (dt * dt));
+    let (mut v, mut a) = (vec![0.0; n], vec![0.0; n]);
+    for i in half..n - half {
+        let (vi, ai) = derivatives(fit(i - half), 0.0);
+        (v[i], a[i]) = (vi, ai);
+    }
+    let (first, last) = (fit(0), fit(n - width));
+    for i in 0..half {
+        (v[i], a[i]) = derivatives(first, i as f64 - half as f64);
+        let j = n - half + i;
+        (v[j], a[j]) = derivatives(last, (i + 1) as f64);
+    }
+    (v, a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonic_record_gives_exact_derivatives() {
+        let dt = 1.0 / 2000.0;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * dt).collect();
+        let (f, amp) = (7.3, 1e-4);
+        let x: Vec<f64> = t.iter().map(|t| amp * (TAU * f * t + 0.4).sin() + 2e-5).collect();
+        let k = kinematics(&t, &x);
+        assert_eq!(k.method, Method::Harmonic);
+        assert!((k.frequency_hz - f).abs() < 1e-3, "{}", k.frequency_hz);
+        assert!((k.amplitude_m - amp).abs() < 1e-8);
+        let w = TAU * f;
+        for i in [0, 1234, 3999] {
+            assert!((k.velocity_mps[i] - amp * w * (w * t[i] + 0.4).cos()).abs() < 1e-3 * amp * w);
+            assert!((k.accel_mps2[i] + amp * w * w * (w * t[i] + 0.4).sin()).abs() < 1e-3 * amp * w * w);
+        }
+    }
+
+    #[test]
+    fn savitzky_golay_differentiates_a_cubic_exactly_including_edges() {
+        let dt = 0.01;
+        let x: Vec<f64> = (0..50).map(|i| {
+            let t = i as f64 * dt;
+            1.0 + 2.0 * t - 3.0 * t * t + 0.5 * t * t * t
+        }).collect();
+        let (v, a) = savitzky_golay(&x, dt, 4);
+        for i in [0, 3, 25, 46, 49] {
+            let t = i as f64 * dt;
+            assert!((v[i] - (2.0 - 6.0 * t + 1.5 * t * t)).abs() < 1e-9, "v[{i}]");
+            assert!((a[i] - (-6.0 + 3.0 * t)).abs() < 1e-6, "a[{i}]");
+        }
+    }
+
+    #[test]
+    fn random_motion_falls_back_to_savitzky_golay() {
+        let dt = 1.0 / 2000.0;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * dt).collect();
+        // Two incommensurate tones: not periodic at the dominant frequency.
+        let (f1, f2) = (3.0, 3.0 * 5f64.sqrt());
+        let x: Vec<f64> = t.iter().map(|t| 1e-4 * ((TAU * f1 * t).sin() + 0.8 * (TAU * f2 * t).sin())).collect();
+        let k = kinematics(&t, &x);
+        assert_eq!(k.method, Method::SavitzkyGolay);
+        let v_max = 1e-4 * TAU * (f1 + 0.8 * f2);
+        // Interior to 0.5% of the peak velocity; the extrapolated edge samples to 5%.
+        for (i, tolerance) in [(0, 0.05), (1000, 0.005), (2000, 0.005), (3999, 0.05)] {
+            let v = 1e-4 * (TAU * f1 * (TAU * f1 * t[i]).cos() + 0.8 * TAU * f2 * (TAU * f2 * t[i]).cos());
+            assert!((k.velocity_mps[i] - v).abs() < tolerance * v_max, "v[{i}] {} vs {v}", k.velocity_mps[i]);
+        }
+    }
+}
