@@ -5,7 +5,7 @@
 //!   displacement (zero-padded FFT, rustfft), refined by a parabola through the three
 //!   bins around it.
 //! - **Periodic records**: displacement fitted by least squares with a linear trend and
-//!   harmonics 1–5 of that frequency. When the fit explains more than 99.5% of the
+//!   harmonics 1–5 of that frequency. When the fit explains more than 99.99% of the
 //!   variance, velocity and acceleration are the fit's exact derivatives: noise on the
 //!   displacement (0.2 µm in the paper's rig) would otherwise be amplified by $1/\Delta t^2$.
 //!   The amplitude is that of the first harmonic.
@@ -15,13 +15,14 @@
 //!   The amplitude is half the 1–99% percentile range.
 
 use super::least_squares;
+use crate::physics::solve::golden;
 use rustfft::{FftPlanner, num_complex::Complex};
 use std::f64::consts::TAU;
 
 /// Harmonics in the periodic fit.
 const N_HARMONICS: usize = 5;
 /// Fraction of variance above which a record counts as periodic.
-const PERIODIC_R2: f64 = 0.995;
+const PERIODIC_R2: f64 = 0.9999;
 
 /// How the derivatives were obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,25 +102,7 @@ pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
 /// (golden-section search).
 fn refine_frequency(time_s: &[f64], x: &[f64], f: f64, bin: f64) -> f64 {
     let residual = |freq: f64| harmonic_residual(time_s, x, freq, 1).unwrap_or(f64::INFINITY);
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = ((f - bin).max(0.5 * f), f + bin);
-    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
-    let (mut rc, mut rd) = (residual(c), residual(d));
-    for _ in 0..60 {
-        if rc < rd {
-            (b, d, rd) = (d, c, rc);
-            c = b - ratio * (b - a);
-            rc = residual(c);
-        } else {
-            (a, c, rc) = (c, d, rd);
-            d = a + ratio * (b - a);
-            rd = residual(d);
-        }
-        if b - a < 1e-10 * f {
-            break;
-        }
-    }
-    0.5 * (a + b)
+    golden::minimize(residual, (f - bin).max(0.5 * f), f + bin, 1e-10).0
 }
 
 /// Least-squares fit of a trend and `n` harmonics of `frequency_hz`: coefficients and

@@ -21,6 +21,7 @@
 //! its peak by sampling and golden-section refinement.
 
 use super::equivalent;
+use super::golden;
 use super::quadrature;
 use super::stick_slip::{FrictionOscillator, Piece, Segment, State};
 use crate::physics::error::{Error, Result};
@@ -225,33 +226,11 @@ pub fn peak_abs(segments: &[Segment], period: f64, g: &impl Fn(&Segment, f64) ->
         for k in 1..n {
             if values[k] >= values[k - 1] && values[k] >= values[k + 1] {
                 let lo = seg.t0_s + (k - 1) as f64 * dt;
-                peak = peak.max(golden_max(|t| g(seg, t).abs(), lo, lo + 2.0 * dt));
+                peak = peak.max(-golden::minimize(|t| -g(seg, t).abs(), lo, lo + 2.0 * dt, 1e-15).1);
             }
         }
     }
     peak
-}
-
-/// Maximum of a unimodal `h` on `[a, b]` by golden-section search.
-fn golden_max(h: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
-    let (mut hc, mut hd) = (h(c), h(d));
-    for _ in 0..80 {
-        if hc > hd {
-            (b, d, hd) = (d, c, hc);
-            c = b - ratio * (b - a);
-            hc = h(c);
-        } else {
-            (a, c, hc) = (c, d, hd);
-            d = a + ratio * (b - a);
-            hd = h(d);
-        }
-        if b - a < 1e-15 * b.abs() {
-            break;
-        }
-    }
-    hc.max(hd)
 }
 
 #[cfg(test)]

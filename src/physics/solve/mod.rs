@@ -5,9 +5,11 @@
 //! - [`equivalent`]: equivalent viscous damping $c_\text{eq} = 4f_f/(\pi v_\text{rel})$,
 //!   the paper's describing-function method, fast and approximate.
 //! - [`quadrature`]: the Gauss–Legendre rule used for harmonic integrals.
+//! - [`golden`]: golden-section search (peaks here, frequency refinement in `ident`).
 
 pub mod equivalent;
 pub mod exact;
+pub mod golden;
 pub mod quadrature;
 #[cfg(test)]
 mod reference;
