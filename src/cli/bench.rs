@@ -94,8 +94,8 @@ fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, out: 
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("creating {}: {e}", out.display()))?;
     let mut doc = Document { title: format!("nrev bench calibration: {}", campaign.name), blocks: Vec::new() };
     doc.push(Block::Paragraph(format!(
-        "Model f = b·a + f_f·sign(v) fitted by least squares on every sample; nominal model {:?} with f_f = {} N. NRMSE = RMS residual / RMS force.",
-        campaign.model, campaign.friction_n
+        "Model f = b·a + f_f·sign(v) fitted by least squares on the samples away from velocity reversals (|v| > 1% of its peak); nominal model {} with f_f = {} N. NRMSE = RMS residual / RMS force.",
+        campaign.model.name(), campaign.friction_n
     )));
     let table = |rows: Vec<Vec<String>>| Block::Table(rows[0].clone(), rows[1..].to_vec());
     doc.push(Block::Heading(1, "Configurations".into()));

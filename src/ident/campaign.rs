@@ -38,6 +38,16 @@ pub enum NominalModel {
     Inertia,
 }
 
+impl NominalModel {
+    /// Name as written in campaign.toml.
+    pub fn name(self) -> &'static str {
+        match self {
+            NominalModel::InerterCoulomb => "inerter_coulomb",
+            NominalModel::Inertia => "inertia",
+        }
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCampaign {
