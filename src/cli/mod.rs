@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 /// Robustness studies of strut-mounted roller-screw inerters against helicopter N/rev vibration.
 #[derive(Debug, Parser)]
-#[command(name = "nrev", version, about, args_conflicts_with_subcommands = true)]
+#[command(name = "nrev", version, about)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -58,7 +58,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
                 status.ok,
                 status.failed
             );
-            return finish(status.failed);
+            return finish(&study.name, status.failed);
         }
         let work = store.pending_inputs(&study).await.map_err(Failure::runtime)?;
         let n_pending = work.len();
@@ -69,10 +69,8 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         let progress = Progress::new(&study.name, work.len() as u64, args.quiet);
         let (tx, rx) = tokio::sync::mpsc::unbounded_channel::<SampleResult>();
         let compute = std::thread::spawn(move || {
-            runner::execute(&model, &work, threads, |result| {
-                // The receiver only closes when the writer failed; that error is reported.
-                let _ = tx.send(result);
-            })
+            // The receiver only closes when the writer failed: computing on would be wasted.
+            runner::execute(&model, &work, threads, |result| tx.send(result).is_ok())
         });
         let written = write_all(&mut store, &study, run_id, rx, &progress).await;
         let joined = compute.join();
@@ -99,14 +97,14 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
             status.runs
         );
         print_output_ranges(&mut store, &study).await?;
-        finish(status.failed)
+        finish(&study.name, status.failed)
     })
 }
 
-fn finish(failed: u64) -> Result<(), Failure> {
+fn finish(name: &str, failed: u64) -> Result<(), Failure> {
     if failed > 0 {
         Err(Failure {
-            error: anyhow::anyhow!("{failed} samples failed (see `nrev query STUDY --where status=failed`)"),
+            error: anyhow::anyhow!("{failed} samples failed (see `nrev query {name} --where status=failed`)"),
             code: 3,
         })
     } else {

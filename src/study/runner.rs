@@ -26,14 +26,17 @@ pub fn evaluate_one(model: &SampleModel, index: u64, inputs: &[f64]) -> SampleRe
 }
 
 /// Evaluate every `(index, inputs)` of `work` on `threads` threads, passing each result
-/// to `sink`.
+/// to `sink`; stops early once `sink` returns `false` (its consumer has gone).
 pub fn execute(
     model: &SampleModel,
     work: &[(u64, Vec<f64>)],
     threads: usize,
-    sink: impl Fn(SampleResult) + Sync,
+    sink: impl Fn(SampleResult) -> bool + Sync,
 ) -> Result<(), rayon::ThreadPoolBuildError> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-    pool.install(|| work.par_iter().for_each(|(index, inputs)| sink(evaluate_one(model, *index, inputs))));
+    pool.install(|| {
+        // An early stop is reported by the consumer, not here.
+        let _ = work.par_iter().try_for_each(|(index, inputs)| if sink(evaluate_one(model, *index, inputs)) { Ok(()) } else { Err(()) });
+    });
     Ok(())
 }
