@@ -243,3 +243,52 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> a
     }
     Ok(Recording { file: file.into(), config: config.into(), time_s: t, displacement_m: x, force_n: f, warnings })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const TOML: &str = "[nominal]\nmodel = \"inerter_coulomb\"\nfriction_n = 500.0\n[[config]]\nname = \"a\"\ninertance_kg = 1000.0\n\
+                        [[recording]]\nfile = \"r.csv\"\nconfig = \"a\"\n";
+
+    fn csv() -> String {
+        let mut text = String::from("time_s,displacement_m,force_n\n");
+        for i in 0..100 {
+            text.push_str(&format!("{},{:.6e},{:.3}\n", i as f64 * 1e-3, (i as f64 * 0.2).sin() * 1e-4, (i as f64 * 0.2).cos() * 500.0));
+        }
+        text
+    }
+
+    #[test]
+    fn loads_a_well_formed_campaign_and_flags_clipping() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("campaign.toml"), TOML).unwrap();
+        let clipped: String = csv().lines().enumerate().map(|(i, l)| if i > 0 && i % 3 == 0 {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            cells[2] = "600.0".into();
+            cells.join(",") + "\n"
+        } else { l.to_string() + "\n" }).collect();
+        std::fs::write(dir.path().join("r.csv"), clipped).unwrap();
+        let campaign = load(dir.path()).unwrap();
+        assert_eq!(campaign.recordings[0].time_s.len(), 100);
+        assert!(campaign.recordings[0].warnings.iter().any(|w| w.contains("clipped")), "{:?}", campaign.recordings[0].warnings);
+    }
+
+    proptest! {
+        /// A recording mangled anywhere (a byte range replaced by arbitrary text) never
+        /// panics the reader: it loads or fails with a message naming the file.
+        #[test]
+        fn mangled_recordings_never_panic(start in 0usize..4000, len in 0usize..40, insert in "[-0-9.,eE\\na-zN]{0,12}") {
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::write(dir.path().join("campaign.toml"), TOML).unwrap();
+            let text = csv();
+            let a = start.min(text.len());
+            let b = (a + len).min(text.len());
+            std::fs::write(dir.path().join("r.csv"), format!("{}{}{}", &text[..a], insert, &text[b..])).unwrap();
+            if let Err(e) = load(dir.path()) {
+                prop_assert!(e.to_string().contains("r.csv"), "{e}");
+            }
+        }
+    }
+}
