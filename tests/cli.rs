@@ -241,6 +241,7 @@ fn r3_malformed_jobs_name_file_line_and_key() {
         (SMALL_JOB.replace("design = \"latin_hypercube\"", "design = \"grid\""), "study.design", 6),
         (SMALL_JOB.replace("samples = 40", "samples = \"many\""), "study.samples", 7),
         (SMALL_JOB.replace("[parameters]", "[parameters\n"), "unclosed table", 10),
+        (SMALL_JOB.replace("forcing_n = { grid = [5000.0, 20000.0] }", "forcing_n = { linspace = [1.0, 2.0, 10000000] }"), "parameters.forcing_n", 13),
     ];
     for (text, key, line) in cases {
         let job = write_job(dir.path(), "bad.toml", &text);

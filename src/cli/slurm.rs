@@ -13,6 +13,9 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// Shards one submission may have.
+const MAX_SHARDS: u64 = 100_000;
+
 /// `nrev slurm ...`
 #[derive(Debug, Subcommand)]
 pub enum SlurmCommand {
@@ -115,8 +118,8 @@ fn shard_file(dir: &Path, k: &str, n: u64) -> String {
 
 fn submit(args: &SubmitArgs) -> Result<(), Failure> {
     let spec = spec::load(&args.job).map_err(Failure::input)?;
-    if args.shards == 0 {
-        return Err(Failure::input(anyhow::anyhow!("--shards must be at least 1")));
+    if !(1..=MAX_SHARDS).contains(&args.shards) {
+        return Err(Failure::input(anyhow::anyhow!("--shards must be between 1 and {MAX_SHARDS}")));
     }
     if args.throttle == Some(0) || args.cpus_per_task == 0 {
         return Err(Failure::input(anyhow::anyhow!("--throttle and --cpus-per-task must be at least 1")));

@@ -38,7 +38,7 @@ pub enum Error {
         residual: f64,
     },
     /// The stick–slip propagation needed more switching events than allowed (chattering).
-    #[error("more than {max_events} stick/slip events in {span_s:.6} s: motion is chattering")]
+    #[error("more than {max_events} stick/slip events in {span_s:.4e} s: motion is chattering")]
     TooManyEvents {
         /// The cap that was hit.
         max_events: usize,

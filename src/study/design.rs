@@ -81,6 +81,9 @@ fn open_unit(rng: &mut ChaCha8Rng) -> f64 {
     ((rng.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
 }
 
+/// Samples one study may have (each is a row of the database, created up front).
+pub const MAX_SAMPLES: u64 = 100_000_000;
+
 const STREAM_MONTE_CARLO: u64 = 1;
 const STREAM_LHS_PERMUTATION: u64 = 2;
 const STREAM_LHS_JITTER: u64 = 3;
@@ -107,8 +110,10 @@ impl Plan {
             Design::Saltelli => spec.samples_per_cell * (n_random as u64 + 2),
             _ => spec.samples_per_cell,
         };
-        if n_cells.checked_mul(n).is_none_or(|total| total > i64::MAX as u64) {
-            return Err("too many samples".into());
+        if n_cells.checked_mul(n).is_none_or(|total| total > MAX_SAMPLES) {
+            return Err(format!(
+                "{n_cells} grid cells × {n} samples is more than {MAX_SAMPLES} samples: split the study (shards do not change this limit)"
+            ));
         }
         if matches!(spec.design, Design::Sobol | Design::Saltelli) {
             let dims = if spec.design == Design::Saltelli { 2 * n_random } else { n_random };

@@ -362,8 +362,8 @@ fn interpret(raw: &RawParameter) -> Result<Parameter, String> {
     if let Some((lo, hi, n)) = table.linspace {
         finite(lo, "linspace start")?;
         finite(hi, "linspace end")?;
-        if n < 2 {
-            return Err("linspace = [start, end, n] needs n >= 2".into());
+        if !(2..=MAX_LINSPACE).contains(&n) {
+            return Err(format!("linspace = [start, end, n] needs 2 <= n <= {MAX_LINSPACE}, got {n}"));
         }
         let values = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
         return Ok(Parameter::Grid(values));
@@ -402,6 +402,9 @@ fn interpret(raw: &RawParameter) -> Result<Parameter, String> {
     }?;
     Ok(Parameter::Random(dist))
 }
+
+/// Points a `linspace` may have.
+const MAX_LINSPACE: u64 = 1_000_000;
 
 fn finite(v: f64, what: &str) -> Result<f64, String> {
     if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite, got {v}")) }
