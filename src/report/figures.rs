@@ -83,6 +83,9 @@ pub fn forcing_response(data: &StudyData) -> Option<Figure> {
         }
         series.push(s);
     }
+    if series.iter().all(|s| s.points.is_empty()) {
+        return None; // no sample solved
+    }
     let (lo, hi) = series
         .iter()
         .flat_map(|s| s.band.iter().flat_map(|b| [b.1, b.2]).chain(s.points.iter().map(|p| p.1)))
