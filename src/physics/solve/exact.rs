@@ -271,7 +271,7 @@ mod tests {
     /// periodic and gives the same first harmonic; the RK4 error falls with the step.
     #[test]
     fn orbit_agrees_with_independent_rk4_integration() {
-        for (fg, ff, hz) in [(10e3, 500.0, 20.0), (3e3, 500.0, 20.0), (20e3, 600.0, 19.8), (6e3, 400.0, 20.4)] {
+        for (fg, ff, hz) in [(10e3, 500.0, 20.0), (3e3, 500.0, 20.0), (20e3, 600.0, 19.8), (6e3, 400.0, 20.4), (8e3, 1500.0, 5.0), (30e3, 300.0, 45.0)] {
             let c = case(fg, ff, hz);
             let s = solve(&c);
             assert!(s.orbit.residual < 1e-9, "residual {}", s.orbit.residual);
