@@ -612,8 +612,11 @@ fn r7_calibration_recovers_inertance_and_friction() {
         // The nominal model's friction is 450 N: off by 10%, so the nominal NRMSE is visible.
         assert!(r["nrmse"].as_f64().unwrap() > 0.0);
     }
+    let location = v["location"]["recordings"].as_array().unwrap();
+    assert_eq!(location.len(), 25);
+    assert!(location.iter().all(|r| r["nrmse_fitted"].as_f64().unwrap() < 0.05), "the generator hides no physics");
     let reports = dir.path().join("reports/synthetic");
-    for file in ["fig9_friction.png", "fig10_force.png", "fig10_force.svg", "calibration.md", "calibration.html", "calibration.json"] {
+    for file in ["fig9_friction.png", "fig10_force.png", "fig10_force.svg", "calibration.md", "calibration.html", "calibration.json", "residual_vs_velocity.png"] {
         assert!(reports.join(file).exists(), "{file}");
     }
     assert_eq!(std::fs::read_dir(&reports).unwrap().filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("loop_")).count(), 25 * 2 * 2);

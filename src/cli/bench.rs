@@ -2,7 +2,7 @@
 //! recordings, with figures under `reports/<campaign>/`.
 
 use super::Failure;
-use crate::ident::{calibrate, campaign};
+use crate::ident::{calibrate, campaign, location};
 use crate::report::bench_figures;
 use crate::report::document::{Block, Document};
 use crate::report::study_report::cell;
@@ -39,10 +39,11 @@ pub fn run(command: &BenchCommand) -> Result<(), Failure> {
         }
     }
     let calibration = calibrate::calibrate(&campaign).map_err(Failure::input)?;
+    let location = location::locate(&campaign, &calibration);
     let out = args.out.clone().unwrap_or_else(|| Path::new("reports").join(&campaign.name));
-    write_report(&campaign, &calibration, &out).map_err(Failure::runtime)?;
+    write_report(&campaign, &calibration, &location, &out).map_err(Failure::runtime)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&calibration).map_err(Failure::runtime)?);
+        println!("{}", serde_json::to_string_pretty(&output(&calibration, &location)).map_err(Failure::runtime)?);
     } else {
         print!("{}", super::table::render(&config_rows(&calibration)));
         println!();
@@ -50,6 +51,13 @@ pub fn run(command: &BenchCommand) -> Result<(), Failure> {
         println!("figures and calibration.md in {}", out.display());
     }
     Ok(())
+}
+
+/// The JSON document: the calibration's `configs` and `recordings`, plus `location`.
+fn output(c: &calibrate::Calibration, l: &location::Location) -> serde_json::Value {
+    let mut value = serde_json::to_value(c).expect("calibration serialises");
+    value["location"] = serde_json::to_value(l).expect("location serialises");
+    value
 }
 
 fn interval(ci: [f64; 2]) -> String {
@@ -90,7 +98,7 @@ fn recording_rows(c: &calibrate::Calibration) -> Vec<Vec<String>> {
     rows
 }
 
-fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, out: &Path) -> anyhow::Result<()> {
+fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, l: &location::Location, out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("creating {}: {e}", out.display()))?;
     let mut doc = Document { title: format!("nrev bench calibration: {}", campaign.name), blocks: Vec::new() };
     doc.push(Block::Paragraph(format!(
@@ -102,6 +110,26 @@ fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, out: 
     doc.push(table(config_rows(c)));
     doc.push(Block::Heading(1, "Recordings".into()));
     doc.push(table(recording_rows(c)));
+    doc.push(Block::Heading(1, "Where the residual lives".into()));
+    doc.push(Block::Paragraph(
+        "Residual of each configuration's fitted model, worst recording first: its NRMSE, the share of residual energy near velocity reversal (|v| < 0.2 v_max) and near peak acceleration (|a| > 0.8 a_max) against the share of samples there (equal for a white residual), and its harmonics of the excitation relative to the force amplitude.".into(),
+    ));
+    let mut rows = vec![["file", "NRMSE fitted", "reversal energy / samples", "peak accel energy / samples", "harmonics 1–5 (% of force)"].map(String::from).to_vec()];
+    for r in &l.recordings {
+        rows.push(vec![
+            r.file.clone(),
+            cell(r.nrmse_fitted),
+            format!("{:.2} / {:.2}", r.reversal_share[0], r.reversal_share[1]),
+            format!("{:.2} / {:.2}", r.peak_accel_share[0], r.peak_accel_share[1]),
+            r.harmonics_rel.iter().map(|h| format!("{:.2}", 100.0 * h)).collect::<Vec<_>>().join(", "),
+        ]);
+    }
+    doc.push(table(rows));
+    if !l.trends.is_empty() {
+        let mut rows = vec![["config", "ρ(NRMSE, frequency)", "ρ(NRMSE, amplitude)"].map(String::from).to_vec()];
+        rows.extend(l.trends.iter().map(|t| vec![t.config.clone(), cell(t.rho_frequency), cell(t.rho_amplitude)]));
+        doc.push(table(rows));
+    }
     let warnings: Vec<String> = c.recordings.iter().flat_map(|r| r.warnings.clone()).collect();
     if !warnings.is_empty() {
         doc.push(Block::Heading(1, "Warnings".into()));
@@ -112,6 +140,9 @@ fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, out: 
         ("fig9_friction".to_string(), "Friction vs frequency per amplitude".to_string(), bench_figures::friction_vs_frequency(c)),
         ("fig10_force".to_string(), "Force amplitude vs frequency, measured and model".to_string(), bench_figures::force_vs_frequency(c, campaign)),
     ];
+    if let Some(worst) = l.recordings.first().and_then(|w| campaign.recordings.iter().position(|r| r.file == w.file)) {
+        figures.push(("residual_vs_velocity".into(), "Residual vs velocity, worst recording".into(), bench_figures::residual_vs_velocity(c, campaign, worst)));
+    }
     for (i, r) in campaign.recordings.iter().enumerate() {
         let stem = Path::new(&r.file).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| format!("recording{i}"));
         figures.push((format!("loop_{stem}_fx"), format!("{}: force vs displacement", r.file), bench_figures::force_loop(c, campaign, i, false)));
@@ -123,6 +154,6 @@ fn write_report(campaign: &campaign::Campaign, c: &calibrate::Calibration, out: 
     }
     std::fs::write(out.join("calibration.md"), doc.markdown())?;
     std::fs::write(out.join("calibration.html"), doc.html(out)?)?;
-    std::fs::write(out.join("calibration.json"), serde_json::to_string_pretty(c)?)?;
+    std::fs::write(out.join("calibration.json"), serde_json::to_string_pretty(&output(c, l))?)?;
     Ok(())
 }

@@ -5,4 +5,6 @@
 pub mod calibrate;
 pub mod campaign;
 pub mod least_squares;
+pub mod location;
+pub mod rank;
 pub mod signal;

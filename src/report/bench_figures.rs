@@ -73,3 +73,21 @@ pub fn force_loop(calibration: &Calibration, campaign: &Campaign, i: usize, velo
         ..Default::default()
     }
 }
+
+/// Residual of the fitted model vs velocity for recording `i`: a velocity-shaped
+/// pattern points at friction physics (viscous, Stribeck), a flat cloud at noise.
+pub fn residual_vs_velocity(calibration: &Calibration, campaign: &Campaign, i: usize) -> Figure {
+    let r = &campaign.recordings[i];
+    let k = &calibration.kinematics[i];
+    let model = fitted_force(calibration, campaign, i);
+    let step = (r.force_n.len() / 4000).max(1);
+    let points = (0..r.force_n.len()).step_by(step).map(|j| (k.velocity_mps[j] * 1e3, r.force_n[j] - model[j])).collect();
+    Figure {
+        title: format!("{}: residual of the fitted model vs velocity", r.file),
+        x_label: "Velocity (mm/s)".into(),
+        y_label: "Force residual (N)".into(),
+        series: vec![Series::new("measured − model", points, Style::Points)],
+        horizontal_lines: vec![(0.0, String::new())],
+        ..Default::default()
+    }
+}

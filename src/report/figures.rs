@@ -12,7 +12,8 @@
 
 use super::exceedance::{Threshold, convergence};
 use super::plot::{Figure, Series, Style};
-use super::sensitivity::{SaltelliPoint, SobolIndices, sobol_indices, spearman};
+use super::sensitivity::{SaltelliPoint, SobolIndices, sobol_indices};
+use crate::ident::rank::spearman;
 use super::study_data::{Group, StudyData};
 use crate::study::design::{SaltelliRole, saltelli_role};
 use crate::study::spec::Design;
