@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 /// independent rows.
 fn moments(data: &StudyData, output: &str) -> Option<(f64, f64, usize, Vec<f64>)> {
     let column = data.output(output)?;
-    let mut v: Vec<f64> = data.independent_rows().into_iter().filter_map(|i| column[i]).collect();
+    let mut v: Vec<f64> = (0..data.rows.len()).filter(|&i| data.is_independent(i)).filter_map(|i| column[i]).collect();
     if v.len() < 2 {
         return None;
     }

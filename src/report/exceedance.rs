@@ -60,9 +60,8 @@ fn estimate(threshold: &Threshold, group: &str, values: &[f64]) -> Exceedance {
 
 /// Ok values of `output` over `rows` (restricted to independent draws).
 fn values(data: &StudyData, output: &str, rows: &[usize]) -> Vec<f64> {
-    let independent: std::collections::HashSet<usize> = data.independent_rows().into_iter().collect();
     let column = data.output(output).unwrap_or_default();
-    rows.iter().filter(|i| independent.contains(i)).filter_map(|&i| column[i]).collect()
+    rows.iter().filter(|&&i| data.is_independent(i)).filter_map(|&i| column[i]).collect()
 }
 
 /// Every threshold in every group (and over all samples when there are several groups).

@@ -15,6 +15,10 @@ pub struct StudyData {
     pub spec: StudySpec,
     /// Every sample, by index.
     pub rows: Vec<ResultRow>,
+    /// Samples per grid cell (Saltelli: base points × (random inputs + 2)).
+    per_cell: u64,
+    /// Number of random inputs.
+    n_random: usize,
 }
 
 /// A group of samples sharing the values of the grouping inputs.
@@ -64,7 +68,12 @@ impl StudyData {
     /// Bundle a stored study with its rows.
     pub fn new(study: StudyRow, rows: Vec<ResultRow>) -> anyhow::Result<Self> {
         let spec = spec::parse(&format!("stored job of study {}", study.name), &study.spec_toml)?;
-        Ok(Self { study, spec, rows })
+        let n_random = spec.parameters.values().filter(|p| matches!(p, Parameter::Random(_))).count();
+        let per_cell = match spec.design {
+            Design::Saltelli => spec.samples_per_cell * (n_random as u64 + 2),
+            _ => spec.samples_per_cell,
+        };
+        Ok(Self { study, spec, rows, per_cell, n_random })
     }
 
     /// Values of input `name` per row, if it is an input.
@@ -115,30 +124,21 @@ impl StudyData {
         map.into_values().collect()
     }
 
-    /// Rows that are independent draws of the input distribution: all of them, except
-    /// for a Saltelli design, where only the A and B points are.
-    pub fn independent_rows(&self) -> Vec<usize> {
+    /// Whether row `i` is an independent draw of the input distribution: every row,
+    /// except for a Saltelli design, where only the A and B points are.
+    pub fn is_independent(&self, i: usize) -> bool {
         match self.spec.design {
             Design::Saltelli => {
-                let per_cell = self.per_cell();
-                let d = self.random_inputs().len();
-                (0..self.rows.len())
-                    .filter(|&i| {
-                        let j = self.rows[i].index % per_cell;
-                        matches!(saltelli_role(j, d).1, SaltelliRole::A | SaltelliRole::B)
-                    })
-                    .collect()
+                let j = self.rows[i].index % self.per_cell;
+                matches!(saltelli_role(j, self.n_random).1, SaltelliRole::A | SaltelliRole::B)
             }
-            _ => (0..self.rows.len()).collect(),
+            _ => true,
         }
     }
 
     /// Samples per grid cell.
     pub fn per_cell(&self) -> u64 {
-        match self.spec.design {
-            Design::Saltelli => self.spec.samples_per_cell * (self.random_inputs().len() as u64 + 2),
-            _ => self.spec.samples_per_cell,
-        }
+        self.per_cell
     }
 
     /// Count of rows with each status.
