@@ -121,10 +121,8 @@ fn nrmse(force: &[f64], predicted: impl Iterator<Item = f64>) -> f64 {
 
 /// Half the 0.5–99.5% range of `values`.
 pub fn robust_amplitude(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let at = |q: f64| sorted[((q * (sorted.len() - 1) as f64).round()) as usize];
-    0.5 * (at(0.995) - at(0.005))
+    let sorted = super::rank::sorted(values);
+    0.5 * (super::rank::percentile(&sorted, 0.995) - super::rank::percentile(&sorted, 0.005))
 }
 
 /// Fraction of the peak speed below which a sample counts as at a reversal.

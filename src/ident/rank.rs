@@ -1,5 +1,20 @@
-//! Rank statistics: Spearman's correlation, Pearson's correlation of the ranks (average
-//! ranks for ties).
+//! Rank statistics: percentiles of sorted samples (linear interpolation between order
+//! statistics, NumPy's default) and Spearman's correlation (Pearson's correlation of the
+//! ranks, average ranks for ties).
+
+/// Percentile `p` (0–1) of ascending `sorted` values (not empty).
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let pos = p.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+/// `values` sorted ascending.
+pub fn sorted(values: &[f64]) -> Vec<f64> {
+    let mut out = values.to_vec();
+    out.sort_by(f64::total_cmp);
+    out
+}
 
 /// Average ranks (1-based) of `values`, ties sharing their mean rank.
 pub fn ranks(values: &[f64]) -> Vec<f64> {
@@ -35,6 +50,14 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn linear_percentiles() {
+        let v = sorted(&[4.0, 1.0, 3.0, 2.0]);
+        assert_eq!(percentile(&v, 0.5), 2.5);
+        assert!((percentile(&v, 0.05) - 1.15).abs() < 1e-12);
+        assert_eq!(percentile(&v, 1.0), 4.0);
+    }
 
     #[test]
     fn spearman_of_known_cases() {

@@ -14,7 +14,7 @@
 //!   cubic fitted to the first (last) full window is differentiated at each edge sample.
 //!   The amplitude is half the 1–99% percentile range.
 
-use super::least_squares;
+use super::{least_squares, rank};
 use crate::physics::solve::golden;
 use rustfft::{FftPlanner, num_complex::Complex};
 use std::f64::consts::TAU;
@@ -92,10 +92,9 @@ pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
     let period_samples = 1.0 / (frequency_hz * dt);
     let half = ((period_samples / 16.0).round() as usize).max(3);
     let (velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
-    let mut sorted = x.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let at = |q: f64| sorted[((q * (sorted.len() - 1) as f64).round()) as usize];
-    Kinematics { velocity_mps, accel_mps2, frequency_hz, amplitude_m: 0.5 * (at(0.99) - at(0.01)), method: Method::SavitzkyGolay }
+    let sorted = rank::sorted(x);
+    let amplitude_m = 0.5 * (rank::percentile(&sorted, 0.99) - rank::percentile(&sorted, 0.01));
+    Kinematics { velocity_mps, accel_mps2, frequency_hz, amplitude_m, method: Method::SavitzkyGolay }
 }
 
 /// Frequency in `[f - bin, f + bin]` whose single-harmonic fit leaves the least residual

@@ -106,7 +106,7 @@ pub fn write_comparison(a: &StudyData, b: &StudyData, runs: (u64, u64), extra: &
     for output in KEY_OUTPUTS.iter().filter(|o| a.has_output(o) && b.has_output(o)) {
         let (Some(ma), Some(mb)) = (moments(a, output), moments(b, output)) else { continue };
         let (d, lo, hi) = welch_difference((ma.0, ma.1, ma.2), (mb.0, mb.1, mb.2));
-        let p95 = |v: &[f64]| v[((0.95 * (v.len() - 1) as f64).round()) as usize];
+        let p95 = |v: &[f64]| crate::ident::rank::percentile(v, 0.95);
         table.push(vec![
             output.to_string(),
             cell(ma.0),

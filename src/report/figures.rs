@@ -13,7 +13,7 @@
 use super::exceedance::{Threshold, convergence};
 use super::plot::{Figure, Series, Style};
 use super::sensitivity::{SaltelliPoint, SobolIndices, sobol_indices};
-use crate::ident::rank::spearman;
+use crate::ident::rank::{percentile, spearman};
 use super::study_data::{Group, StudyData};
 use crate::study::design::{SaltelliRole, saltelli_role};
 use crate::study::spec::Design;
@@ -34,12 +34,6 @@ pub fn axis_label(name: &str) -> String {
         "accel_peak_mps2" => "Airframe peak accel. (m/s²)".into(),
         other => other.replace('_', " "),
     }
-}
-
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    let pos = p * (sorted.len() - 1) as f64;
-    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
-    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
 }
 
 /// Median and 5–95% band of `y` per distinct `x` over `rows`: (x, median, p5, p95).

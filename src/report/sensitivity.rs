@@ -12,6 +12,7 @@
 //!
 //! **Spearman rank correlation** ([`crate::ident::rank::spearman`]) for the other designs.
 
+use crate::ident::rank::percentile;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -82,8 +83,7 @@ pub fn sobol_indices(points: &[SaltelliPoint], seed: u64) -> Vec<SobolIndices> {
         if values.is_empty() {
             return (f64::NAN, f64::NAN);
         }
-        let at = |q: f64| values[((q * (values.len() - 1) as f64).round() as usize).min(values.len() - 1)];
-        (at(0.025), at(0.975))
+        (percentile(values, 0.025), percentile(values, 0.975))
     };
     (0..n_inputs)
         .map(|i| {
