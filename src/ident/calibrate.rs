@@ -212,3 +212,44 @@ pub fn fitted_force(calibration: &Calibration, campaign: &Campaign, i: usize) ->
     let c = calibration.configs.iter().find(|c| c.name == r.config).expect("every recording's config is fitted");
     (0..r.force_n.len()).map(|j| c.inertance_kg * k.accel_mps2[j] + c.friction_n * sign(k.velocity_mps[j])).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ident::campaign::Config;
+    use std::f64::consts::TAU;
+
+    /// Multi-sine (non-periodic) motion goes through Savitzky–Golay and still recovers
+    /// the inerter: b = 1500 kg, f_f = 400 N, noise-free.
+    #[test]
+    fn multi_sine_motion_is_calibrated() {
+        let n = 8000;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / 2000.0).collect();
+        let tones = [(3.0, 1e-4), (3.0 * 2f64.sqrt(), 6e-5), (11.3, 2e-5)];
+        let eval = |t: f64, d: u32| -> f64 {
+            tones.iter().map(|&(f, a)| {
+                let w = TAU * f;
+                match d {
+                    0 => a * (w * t).sin(),
+                    1 => a * w * (w * t).cos(),
+                    _ => -a * w * w * (w * t).sin(),
+                }
+            }).sum()
+        };
+        let x: Vec<f64> = t.iter().map(|&t| eval(t, 0)).collect();
+        let force: Vec<f64> = t.iter().map(|&t| 1500.0 * eval(t, 2) + 400.0 * eval(t, 1).signum()).collect();
+        let campaign = Campaign {
+            name: "m".into(),
+            dir: ".".into(),
+            model: NominalModel::InerterCoulomb,
+            friction_n: 400.0,
+            configs: vec![Config { name: "a".into(), inertance_kg: 1500.0 }],
+            recordings: vec![Recording { file: "m.csv".into(), config: "a".into(), time_s: t, displacement_m: x, force_n: force, warnings: vec![] }],
+        };
+        let c = calibrate(&campaign).unwrap();
+        assert_eq!(c.recordings[0].kinematics, "savitzky_golay");
+        let fit = &c.configs[0];
+        assert!((fit.inertance_kg - 1500.0).abs() < 0.01 * 1500.0, "{}", fit.inertance_kg);
+        assert!((fit.friction_n - 400.0).abs() < 4.0, "{}", fit.friction_n);
+    }
+}

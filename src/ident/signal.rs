@@ -10,7 +10,8 @@
 //!   displacement (0.2 µm in the paper's rig) would otherwise be amplified by $1/\Delta t^2$.
 //!   The amplitude is that of the first harmonic.
 //! - **Other records** (random, swept, multi-sine): a cubic Savitzky–Golay filter,
-//!   window about 1/8 of the dominant period (at least 7 samples). At the edges, the
+//!   window about 1/8 of the period at the band edge (the frequency below which 99.5% of
+//!   the displacement variance lies), at least 7 samples. At the edges, the
 //!   cubic fitted to the first (last) full window is differentiated at each edge sample.
 //!   The amplitude is half the 1–99% percentile range.
 
@@ -55,8 +56,9 @@ pub fn median_step(time_s: &[f64]) -> f64 {
     steps[steps.len() / 2]
 }
 
-/// Dominant frequency (Hz) of `x` sampled every `dt`.
-pub fn dominant_frequency(x: &[f64], dt: f64) -> f64 {
+/// Hann-windowed, zero-padded periodogram of the mean-removed `x`: power per bin and
+/// the bin width (Hz).
+fn periodogram(x: &[f64], dt: f64) -> (Vec<f64>, f64) {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
     let size = (2 * n).next_power_of_two();
@@ -71,26 +73,51 @@ pub fn dominant_frequency(x: &[f64], dt: f64) -> f64 {
         })
         .collect();
     FftPlanner::new().plan_fft_forward(size).process(&mut buffer);
-    let power: Vec<f64> = buffer[..size / 2].iter().map(|c| c.norm_sqr()).collect();
+    (buffer[..size / 2].iter().map(|c| c.norm_sqr()).collect(), 1.0 / (size as f64 * dt))
+}
+
+/// Dominant frequency (Hz): the periodogram peak, refined by a parabola through the
+/// log power of the three bins around it.
+fn peak_frequency(power: &[f64], bin_hz: f64) -> f64 {
     let k = (2..power.len() - 1).max_by(|&a, &b| power[a].total_cmp(&power[b])).unwrap_or(1);
     let (l, c, r) = (power[k - 1].max(1e-300).ln(), power[k].max(1e-300).ln(), power[k + 1].max(1e-300).ln());
     let shift = if l - 2.0 * c + r != 0.0 { 0.5 * (l - r) / (l - 2.0 * c + r) } else { 0.0 };
-    (k as f64 + shift.clamp(-0.5, 0.5)) / (size as f64 * dt)
+    (k as f64 + shift.clamp(-0.5, 0.5)) * bin_hz
+}
+
+/// Frequency (Hz) below which `fraction` of the displacement variance lies.
+fn band_edge(power: &[f64], bin_hz: f64, fraction: f64) -> f64 {
+    let total: f64 = power[1..].iter().sum();
+    let mut sum = 0.0;
+    for (k, p) in power.iter().enumerate().skip(1) {
+        sum += p;
+        if sum >= fraction * total {
+            return k as f64 * bin_hz;
+        }
+    }
+    power.len() as f64 * bin_hz
+}
+
+/// Dominant frequency (Hz) of `x` sampled every `dt`.
+pub fn dominant_frequency(x: &[f64], dt: f64) -> f64 {
+    let (power, bin) = periodogram(x, dt);
+    peak_frequency(&power, bin)
 }
 
 /// Velocity, acceleration, frequency and amplitude of a displacement record.
 pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
     let dt = median_step(time_s);
-    let coarse = dominant_frequency(x, dt);
+    let (power, bin) = periodogram(x, dt);
     // The periodogram peak is good to a fraction of a bin; the harmonic fit needs better
     // (a phase drift over the record ruins the derivatives): refine on the fit itself.
-    let bin = 1.0 / (2 * x.len()).next_power_of_two() as f64 / dt;
-    let frequency_hz = refine_frequency(time_s, x, coarse, bin);
+    let frequency_hz = refine_frequency(time_s, x, peak_frequency(&power, bin), bin);
     if let Some(k) = harmonic(time_s, x, frequency_hz, N_HARMONICS) {
         return k;
     }
-    let period_samples = 1.0 / (frequency_hz * dt);
-    let half = ((period_samples / 16.0).round() as usize).max(3);
+    // The window follows the fastest content that matters, not the dominant tone: a
+    // cubic over 1/8 of the period of the band edge keeps its acceleration within ~1%.
+    let fastest = band_edge(&power, bin, 0.995).max(frequency_hz);
+    let half = ((1.0 / (fastest * dt) / 16.0).round() as usize).max(3);
     let (velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
     let sorted = rank::sorted(x);
     let amplitude_m = 0.5 * (rank::percentile(&sorted, 0.99) - rank::percentile(&sorted, 0.01));
