@@ -57,7 +57,7 @@ const POLE_TOLERANCE: f64 = 1e-9;
 
 /// The helicopter data of the quarter model (whole-aircraft masses, one strut).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct QuarterModel {
     /// Main rotor + gearbox mass $m_g$ (kg); the model carries a quarter of it.
     pub gearbox_mass_kg: f64,

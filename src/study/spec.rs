@@ -457,6 +457,14 @@ mod tests {
     }
 
     #[test]
+    fn a_partial_quarter_section_keeps_table1_for_the_rest() {
+        let spec = parse("j", &format!("{JOB}[quarter]\nstrut_stiffness_n_per_m = 90e6\n")).unwrap();
+        assert_eq!(spec.quarter.strut_stiffness_n_per_m, 90e6);
+        assert_eq!(spec.quarter.gearbox_mass_kg, QuarterModel::default().gearbox_mass_kg);
+        assert!(parse("j", &format!("{JOB}[quarter]\nstrut_stiffnes = 90e6\n")).is_err(), "unknown keys stay errors");
+    }
+
+    #[test]
     fn conflicting_and_misplaced_settings_are_errors() {
         let both = JOB.replace("[report]", "excitation_hz = 20.0\nrotor_speed_deviation_pct = 1.0\n[report]");
         assert!(parse("j", &both).unwrap_err().message.contains("same quantity"));
