@@ -128,13 +128,15 @@ pub fn robust_amplitude(values: &[f64]) -> f64 {
 /// Fraction of the peak speed below which a sample counts as at a reversal.
 const REVERSAL_FRACTION: f64 = 0.01;
 
+/// Indices of the samples away from velocity reversals (|v| above 1% of its peak).
+pub fn away_from_reversals(k: &Kinematics) -> Vec<usize> {
+    let peak = k.velocity_mps.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (0..k.velocity_mps.len()).filter(|&i| k.velocity_mps[i].abs() > REVERSAL_FRACTION * peak).collect()
+}
+
 /// (acceleration, velocity, force) of the samples away from velocity reversals.
 fn samples(recording: &Recording, k: &Kinematics) -> Vec<(f64, f64, f64)> {
-    let peak = k.velocity_mps.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (0..recording.force_n.len())
-        .filter(|&i| k.velocity_mps[i].abs() > REVERSAL_FRACTION * peak)
-        .map(|i| (k.accel_mps2[i], k.velocity_mps[i], recording.force_n[i]))
-        .collect()
+    away_from_reversals(k).into_iter().map(|i| (k.accel_mps2[i], k.velocity_mps[i], recording.force_n[i])).collect()
 }
 
 /// Calibrate every recording and configuration of `campaign`.

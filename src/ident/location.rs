@@ -13,7 +13,7 @@
 //! - **trends**, per configuration: Spearman correlation of the recordings' residual
 //!   NRMSE with their frequency and amplitude.
 
-use super::calibrate::{Calibration, fitted_force};
+use super::calibrate::{Calibration, away_from_reversals, fitted_force};
 use super::campaign::Campaign;
 use super::least_squares;
 use serde::Serialize;
@@ -65,7 +65,7 @@ pub fn locate(campaign: &Campaign, calibration: &Calibration) -> Location {
         let model = fitted_force(calibration, campaign, i);
         let v_max = k.velocity_mps.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let a_max = k.accel_mps2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        let used: Vec<usize> = (0..r.force_n.len()).filter(|&j| k.velocity_mps[j].abs() > 0.01 * v_max).collect();
+        let used = away_from_reversals(k);
         let residual: Vec<f64> = used.iter().map(|&j| r.force_n[j] - model[j]).collect();
         let energy: f64 = residual.iter().map(|x| x * x).sum::<f64>().max(f64::MIN_POSITIVE);
         let share = |inside: &dyn Fn(usize) -> bool| {
