@@ -678,3 +678,19 @@ fn r7_malformed_campaigns_fail_cleanly() {
     let out = run_in(dir.path(), &["bench", "calibrate", "missing"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+// ---------------------------------------------------------------- issue 8: nrev diagnose
+
+#[path = "synthetic.rs"]
+mod synthetic;
+
+#[test]
+#[ignore]
+fn dev_dump_synthetic() {
+    let spec = std::env::var("NREV_SYNTH").unwrap();
+    let dir = std::path::PathBuf::from(std::env::var("NREV_SYNTH_DIR").unwrap());
+    std::fs::create_dir_all(&dir).unwrap();
+    let names: Vec<&'static str> = spec.split(',').filter(|s| !s.is_empty()).map(|s| &*Box::leak(s.to_string().into_boxed_str())).collect();
+    let truth = synthetic::write(&dir, 7, &names, std::env::var("NREV_SYNTH_FULL").is_ok());
+    println!("{truth:?}");
+}

@@ -4,6 +4,7 @@
 //! parameters out of range), 3 a study finished with failed samples.
 
 mod bench;
+mod diagnose;
 mod export;
 mod merge;
 mod quarter;
@@ -51,6 +52,9 @@ enum Command {
     /// Bench recordings: calibrate inertance and friction (paper §2).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    /// Locate where recordings and the nominal model differ, name the missing physics,
+    /// fit it and show the fit improve.
+    Diagnose(diagnose::DiagnoseArgs),
 }
 
 /// The `--db` default.
@@ -143,6 +147,7 @@ pub fn main() -> ExitCode {
         Command::Merge(args) => merge::run(&args),
         Command::Slurm(command) => slurm::run(&command),
         Command::Bench(command) => bench::run(&command),
+        Command::Diagnose(args) => diagnose::run(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -246,7 +246,7 @@ mod tests {
             model: NominalModel::InerterCoulomb,
             friction_n: 400.0,
             configs: vec![Config { name: "a".into(), inertance_kg: 1500.0 }],
-            recordings: vec![Recording { file: "m.csv".into(), config: "a".into(), time_s: t, displacement_m: x, force_n: force, warnings: vec![] }],
+            recordings: vec![Recording { file: "m.csv".into(), config: "a".into(), time_s: t, displacement_m: x, force_n: force, excluded: vec![], role: None, warnings: vec![] }],
         };
         let c = calibrate(&campaign).unwrap();
         assert_eq!(c.recordings[0].kinematics, "savitzky_golay");

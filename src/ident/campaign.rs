@@ -17,13 +17,16 @@
 //! [[recording]]
 //! file = "2disc_5hz.csv"
 //! config = "2-disc"
+//! role = "validation"               # optional: "fit" or "validation" (see `nrev diagnose`)
 //! ```
 //!
 //! Each CSV has a header row with at least the time, displacement and force columns
 //! (by default `time_s,displacement_m,force_n`); other columns are ignored. Time must
 //! increase strictly; NaN or unparsable cells are errors naming file and row; gaps
 //! (a step over 1.5× the median) and clipped channels (over 1% of samples at the extreme
-//! value) are warnings.
+//! value) are warnings. `[columns] exclude = "pulse_index"` names an optional column whose
+//! nonzero rows are kept for the kinematics but left out of every fit and score (e.g.
+//! external disturbances the force model does not include).
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -85,6 +88,8 @@ pub struct Columns {
     pub displacement_scale: f64,
     /// Factor to newtons.
     pub force_scale: f64,
+    /// Optional column whose nonzero rows are excluded from fits and scores.
+    pub exclude: Option<String>,
 }
 
 impl Default for Columns {
@@ -96,6 +101,7 @@ impl Default for Columns {
             time_scale: 1.0,
             displacement_scale: 1.0,
             force_scale: 1.0,
+            exclude: None,
         }
     }
 }
@@ -115,6 +121,18 @@ pub struct Config {
 struct RawRecording {
     file: String,
     config: String,
+    #[serde(default)]
+    role: Option<Role>,
+}
+
+/// What a recording is used for when models are compared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// Used to fit parameters.
+    Fit,
+    /// Held out: used only to score fitted models.
+    Validation,
 }
 
 /// One recording, loaded.
@@ -130,6 +148,10 @@ pub struct Recording {
     pub displacement_m: Vec<f64>,
     /// Measured force (N).
     pub force_n: Vec<f64>,
+    /// Rows excluded from fits and scores (empty: none).
+    pub excluded: Vec<bool>,
+    /// Role given in campaign.toml, if any.
+    pub role: Option<Role>,
     /// Non-fatal findings (gaps, clipping).
     pub warnings: Vec<String>,
 }
@@ -185,7 +207,9 @@ pub fn load(dir: &Path) -> anyhow::Result<Campaign> {
         if !raw.configs.iter().any(|c| c.name == r.config) {
             return fail(format!("{}: recording {} names config `{}`, which no [[config]] defines", toml_path.display(), r.file, r.config));
         }
-        recordings.push(read_recording(&dir.join(&r.file), &r.file, &r.config, &raw.columns)?);
+        let mut recording = read_recording(&dir.join(&r.file), &r.file, &r.config, &raw.columns)?;
+        recording.role = r.role;
+        recordings.push(recording);
     }
     let name = raw.name.unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into()));
     Ok(Campaign { name, dir: dir.to_path_buf(), model: raw.nominal.model, friction_n, configs: raw.configs, recordings })
@@ -202,7 +226,8 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> a
         })
     };
     let (it, ix, iff) = (find(&columns.time)?, find(&columns.displacement)?, find(&columns.force)?);
-    let (mut t, mut x, mut f) = (Vec::new(), Vec::new(), Vec::new());
+    let iexclude = columns.exclude.as_deref().map(find).transpose()?;
+    let (mut t, mut x, mut f, mut excluded) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (number, line) in lines {
         let row = number + 1;
         let cells: Vec<&str> = line.split(',').collect();
@@ -220,6 +245,9 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> a
         t.push(time);
         x.push(get(ix, &columns.displacement)? * columns.displacement_scale);
         f.push(get(iff, &columns.force)? * columns.force_scale);
+        if let (Some(k), Some(name)) = (iexclude, &columns.exclude) {
+            excluded.push(get(k, name)? != 0.0);
+        }
     }
     if t.len() < MIN_SAMPLES {
         return fail(format!("{}: {} samples, at least {MIN_SAMPLES} are needed", path.display(), t.len()));
@@ -241,7 +269,7 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> a
             warnings.push(format!("{file}: {name} channel looks clipped ({at_extreme} samples at its extremes {lo} / {hi})"));
         }
     }
-    Ok(Recording { file: file.into(), config: config.into(), time_s: t, displacement_m: x, force_n: f, warnings })
+    Ok(Recording { file: file.into(), config: config.into(), time_s: t, displacement_m: x, force_n: f, excluded, role: None, warnings })
 }
 
 #[cfg(test)]

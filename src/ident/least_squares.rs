@@ -5,19 +5,27 @@
 /// and $(X^TX)^{-1}$, or `None` when the columns are (numerically) dependent.
 pub fn solve(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     let p = x.len();
-    let mut a = vec![vec![0.0; 2 * p]; p];
-    let mut rhs = vec![0.0; p];
-    for i in 0..p {
-        for j in 0..p {
-            a[i][j] = x[i].iter().zip(&x[j]).map(|(u, v)| u * v).sum();
-        }
-        a[i][p + i] = 1.0;
-        rhs[i] = x[i].iter().zip(y).map(|(u, v)| u * v).sum();
-    }
+    let normal: Vec<Vec<f64>> = (0..p).map(|i| (0..p).map(|j| x[i].iter().zip(&x[j]).map(|(u, v)| u * v).sum()).collect()).collect();
+    let rhs: Vec<f64> = (0..p).map(|i| x[i].iter().zip(y).map(|(u, v)| u * v).sum()).collect();
+    solve_normal(&normal, &rhs)
+}
+
+/// Solve the symmetric system $A\beta = b$ (the normal equations); returns $\beta$ and
+/// $A^{-1}$, or `None` when $A$ is (numerically) singular.
+pub fn solve_normal(normal: &[Vec<f64>], rhs: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    let p = rhs.len();
+    let mut a: Vec<Vec<f64>> = (0..p)
+        .map(|i| {
+            let mut row = normal[i].clone();
+            row.extend((0..p).map(|j| if i == j { 1.0 } else { 0.0 }));
+            row
+        })
+        .collect();
+    let mut rhs = rhs.to_vec();
     let scale = (0..p).map(|i| a[i][i].abs()).fold(0.0, f64::max);
     for col in 0..p {
         let pivot = (col..p).max_by(|&r, &s| a[r][col].abs().total_cmp(&a[s][col].abs()))?;
-        if a[pivot][col].abs() <= 1e-13 * scale {
+        if !(a[pivot][col].abs() > 1e-13 * scale) {
             return None;
         }
         a.swap(col, pivot);

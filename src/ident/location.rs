@@ -1,40 +1,60 @@
-//! Where the residual of the calibrated model lives: which part of the cycle, which
-//! frequencies, and how it trends across recordings. The first step of telling missing
-//! physics from noise.
+//! Where the residual of a calibrated model lives: which recordings and configurations,
+//! which part of the cycle, which frequencies, and how it trends. The first step of
+//! telling missing physics from noise.
 //!
-//! For each recording, with $r = f - \hat f$ the residual of its configuration's fitted
-//! model (samples away from reversals, as in [`super::calibrate`]):
+//! For each recording, with $r = f - \hat f$ the residual of the model on the scored
+//! samples ([`super::motion`]):
 //!
 //! - **cycle regions**: the share of $\sum r^2$ in samples near velocity reversal
-//!   ($|v| < 0.2\,v_\max$), near peak acceleration ($|a| > 0.8\,a_\max$) and elsewhere,
-//!   against the share of samples in each region (a white residual has equal shares);
-//! - **spectrum**: amplitudes of the residual's harmonics 1–5 of the excitation
+//!   ($|v| < 0.2\,v_\max$), near peak displacement ($|x - \bar x| > 0.8\,x_\max$) and
+//!   near peak acceleration ($|a| > 0.8\,a_\max$), against the share of samples in each
+//!   region (a white residual has equal shares);
+//! - **harmonics**: amplitudes of the residual's harmonics 1–5 of the excitation
 //!   frequency, relative to the force amplitude (least-squares fit of each harmonic);
+//! - **spectrum**: the share of the residual's periodogram power within one bin of the
+//!   harmonics 1–20 of the excitation, and the strongest frequency outside them (a
+//!   resonance band shows there);
 //! - **trends**, per configuration: Spearman correlation of the recordings' residual
 //!   NRMSE with their frequency and amplitude.
 
-use super::calibrate::{Calibration, away_from_reversals, fitted_force};
+use super::calibrate::{Calibration, fitted_force};
 use super::campaign::Campaign;
 use super::least_squares;
+use super::motion::Motion;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
 /// Harmonics of the excitation examined in the residual.
 const N_HARMONICS: usize = 5;
 
+/// Harmonics counted in the spectral share.
+const N_SPECTRAL_HARMONICS: usize = 20;
+
 /// Where one recording's residual lives. Field names are JSON keys.
 #[derive(Debug, Clone, Serialize)]
 pub struct RecordingLocation {
     /// File.
     pub file: String,
-    /// Residual NRMSE of the fitted configuration model.
+    /// Configuration.
+    pub config: String,
+    /// Excitation frequency (Hz).
+    pub frequency_hz: f64,
+    /// Displacement amplitude (m).
+    pub amplitude_m: f64,
+    /// Residual NRMSE of the model.
     pub nrmse_fitted: f64,
     /// Share of the residual energy near velocity reversal, and share of samples there.
     pub reversal_share: [f64; 2],
+    /// Share of the residual energy near peak displacement, and share of samples there.
+    pub peak_displacement_share: [f64; 2],
     /// Share of the residual energy near peak acceleration, and share of samples there.
     pub peak_accel_share: [f64; 2],
     /// Residual amplitude at harmonics 1–5 of the excitation, / force amplitude.
     pub harmonics_rel: Vec<f64>,
+    /// Share of the residual power at harmonics 1–20 of the excitation.
+    pub harmonic_power_share: f64,
+    /// Strongest residual frequency outside the harmonics (Hz).
+    pub residual_peak_hz: f64,
 }
 
 /// Trend of the residual across a configuration's recordings.
@@ -42,9 +62,13 @@ pub struct RecordingLocation {
 pub struct ConfigTrend {
     /// Configuration.
     pub config: String,
-    /// Spearman ρ of residual NRMSE with frequency.
+    /// Recordings.
+    pub n_recordings: usize,
+    /// Mean residual NRMSE.
+    pub nrmse_mean: f64,
+    /// Spearman ρ of residual NRMSE with frequency (null below three recordings).
     pub rho_frequency: f64,
-    /// Spearman ρ of residual NRMSE with amplitude.
+    /// Spearman ρ of residual NRMSE with amplitude (null below three recordings).
     pub rho_amplitude: f64,
 }
 
@@ -53,69 +77,159 @@ pub struct ConfigTrend {
 pub struct Location {
     /// Per recording, worst first.
     pub recordings: Vec<RecordingLocation>,
-    /// Per configuration with at least three recordings.
+    /// Per configuration.
     pub trends: Vec<ConfigTrend>,
+    /// The findings in words.
+    pub summary: Vec<String>,
 }
 
-/// Locate the residual of `calibration` over `campaign`.
-pub fn locate(campaign: &Campaign, calibration: &Calibration) -> Location {
-    let mut recordings = Vec::new();
-    for (i, r) in campaign.recordings.iter().enumerate() {
-        let k = &calibration.kinematics[i];
-        let model = fitted_force(calibration, campaign, i);
-        let v_max = k.velocity_mps.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let a_max = k.accel_mps2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        let used = away_from_reversals(k);
-        let residual: Vec<f64> = used.iter().map(|&j| r.force_n[j] - model[j]).collect();
-        let energy: f64 = residual.iter().map(|x| x * x).sum::<f64>().max(f64::MIN_POSITIVE);
-        let share = |inside: &dyn Fn(usize) -> bool| {
-            let (mut e, mut n) = (0.0, 0usize);
-            for (q, &j) in used.iter().enumerate() {
-                if inside(j) {
-                    e += residual[q] * residual[q];
-                    n += 1;
-                }
-            }
-            [e / energy, n as f64 / used.len().max(1) as f64]
-        };
-        let reversal_share = share(&|j| k.velocity_mps[j].abs() < 0.2 * v_max);
-        let peak_accel_share = share(&|j| k.accel_mps2[j].abs() > 0.8 * a_max);
-        let force: Vec<f64> = used.iter().map(|&j| r.force_n[j]).collect();
-        let force_amplitude = super::calibrate::robust_amplitude(&force).max(f64::MIN_POSITIVE);
-        let t: Vec<f64> = used.iter().map(|&j| r.time_s[j]).collect();
-        let harmonics_rel = (1..=N_HARMONICS)
-            .map(|h| {
-                let w = TAU * k.frequency_hz * h as f64;
-                let columns = vec![t.iter().map(|t| (w * t).cos()).collect(), t.iter().map(|t| (w * t).sin()).collect(), vec![1.0; t.len()]];
-                least_squares::solve(&columns, &residual).map_or(f64::NAN, |(b, _)| b[0].hypot(b[1]) / force_amplitude)
-            })
-            .collect();
-        let mean = force.iter().sum::<f64>() / force.len().max(1) as f64;
-        let spread = (force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / force.len().max(1) as f64).sqrt();
-        recordings.push(RecordingLocation {
-            file: r.file.clone(),
-            nrmse_fitted: (energy / residual.len().max(1) as f64).sqrt() / spread.max(f64::MIN_POSITIVE),
-            reversal_share,
-            peak_accel_share,
-            harmonics_rel,
-        });
+fn region_share(motion: &Motion, residual: &[f64], inside: impl Fn(usize) -> bool) -> [f64; 2] {
+    let energy: f64 = motion.scored.iter().map(|&j| residual[j] * residual[j]).sum::<f64>().max(f64::MIN_POSITIVE);
+    let (mut e, mut n) = (0.0, 0usize);
+    for &j in &motion.scored {
+        if inside(j) {
+            e += residual[j] * residual[j];
+            n += 1;
+        }
     }
+    [e / energy, n as f64 / motion.scored.len().max(1) as f64]
+}
+
+fn locate_one(motion: &Motion, config: &str, model: &[f64]) -> RecordingLocation {
+    let residual: Vec<f64> = motion.force_n.iter().zip(model).map(|(f, m)| f - m).collect();
+    let peak = |values: &[f64]| values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (v_max, a_max) = (peak(&motion.velocity_mps), peak(&motion.accel_mps2));
+    let x_mean = motion.displacement_m.iter().sum::<f64>() / motion.len() as f64;
+    let x_max = motion.displacement_m.iter().fold(0.0f64, |m, x| m.max((x - x_mean).abs()));
+    let used = &motion.scored;
+    let force: Vec<f64> = used.iter().map(|&j| motion.force_n[j]).collect();
+    let force_amplitude = super::calibrate::robust_amplitude(&force).max(f64::MIN_POSITIVE);
+    let t: Vec<f64> = used.iter().map(|&j| motion.time_s[j]).collect();
+    let r: Vec<f64> = used.iter().map(|&j| residual[j]).collect();
+    let frequency_hz = motion.omega_rad_s / TAU;
+    let harmonics_rel = (1..=N_HARMONICS)
+        .map(|h| {
+            let w = motion.omega_rad_s * h as f64;
+            let columns = vec![t.iter().map(|t| (w * t).cos()).collect(), t.iter().map(|t| (w * t).sin()).collect(), vec![1.0; t.len()]];
+            least_squares::solve(&columns, &r).map_or(f64::NAN, |(b, _)| b[0].hypot(b[1]) / force_amplitude)
+        })
+        .collect();
+    // Spectrum of the residual over the whole record, unscored samples zeroed.
+    let mut masked = vec![0.0; motion.len()];
+    for &j in used {
+        masked[j] = residual[j];
+    }
+    let (power, bin) = super::signal::periodogram(&masked, motion.dt_s);
+    let near_harmonic = |k: usize| {
+        let f = k as f64 * bin;
+        (1..=N_SPECTRAL_HARMONICS).any(|h| (f - h as f64 * frequency_hz).abs() <= 1.5 * bin)
+    };
+    let total: f64 = power[1..].iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let harmonic_power_share = (1..power.len()).filter(|&k| near_harmonic(k)).map(|k| power[k]).sum::<f64>() / total;
+    let lowest = ((0.5 * frequency_hz / bin).ceil() as usize).max(1);
+    let residual_peak_hz = (lowest..power.len()).filter(|&k| !near_harmonic(k)).max_by(|&a, &b| power[a].total_cmp(&power[b])).map_or(f64::NAN, |k| k as f64 * bin);
+    let amplitude_m = 0.5 * (super::rank::percentile(&super::rank::sorted(&motion.displacement_m), 0.99) - super::rank::percentile(&super::rank::sorted(&motion.displacement_m), 0.01));
+    RecordingLocation {
+        file: motion.file.clone(),
+        config: config.to_string(),
+        frequency_hz,
+        amplitude_m,
+        nrmse_fitted: (r.iter().map(|x| x * x).sum::<f64>() / r.len().max(1) as f64).sqrt() / motion.force_spread_n,
+        reversal_share: region_share(motion, &residual, |j| motion.velocity_mps[j].abs() < 0.2 * v_max),
+        peak_displacement_share: region_share(motion, &residual, |j| (motion.displacement_m[j] - x_mean).abs() > 0.8 * x_max),
+        peak_accel_share: region_share(motion, &residual, |j| motion.accel_mps2[j].abs() > 0.8 * a_max),
+        harmonics_rel,
+        harmonic_power_share,
+        residual_peak_hz,
+    }
+}
+
+fn summary(recordings: &[RecordingLocation], trends: &[ConfigTrend]) -> Vec<String> {
+    let mut lines = Vec::new();
+    let n = recordings.len();
+    for (label, pick) in [
+        ("near velocity reversal", (|r: &RecordingLocation| r.reversal_share) as fn(&RecordingLocation) -> [f64; 2]),
+        ("near peak displacement", |r| r.peak_displacement_share),
+        ("near peak acceleration", |r| r.peak_accel_share),
+    ] {
+        let concentrated = recordings.iter().filter(|r| pick(r)[0] > 1.5 * pick(r)[1]).count();
+        if concentrated * 2 > n {
+            let mean_ratio = recordings.iter().map(|r| pick(r)[0] / pick(r)[1].max(1e-9)).sum::<f64>() / n as f64;
+            lines.push(format!("residual concentrated {label} in {concentrated} of {n} recordings ({mean_ratio:.1}× its share of samples)"));
+        }
+    }
+    let harmonic = recordings.iter().filter(|r| r.harmonic_power_share > 0.5).count();
+    if harmonic * 2 > n {
+        let mut strongest = [0.0; N_HARMONICS];
+        for r in recordings {
+            for (s, h) in strongest.iter_mut().zip(&r.harmonics_rel) {
+                *s += h / n as f64;
+            }
+        }
+        let k = (0..N_HARMONICS).max_by(|&a, &b| strongest[a].total_cmp(&strongest[b])).unwrap_or(0);
+        lines.push(format!(
+            "residual periodic with the excitation in {harmonic} of {n} recordings; strongest at harmonic {} ({:.2}% of the force amplitude on average)",
+            k + 1,
+            100.0 * strongest[k]
+        ));
+    } else {
+        let mut peaks: Vec<f64> = recordings.iter().filter(|r| r.harmonic_power_share < 0.5).map(|r| r.residual_peak_hz).filter(|f| f.is_finite()).collect();
+        peaks.sort_by(f64::total_cmp);
+        if let Some(median) = peaks.get(peaks.len() / 2) {
+            lines.push(format!("residual mostly off the excitation harmonics in {} of {n} recordings; its strongest frequency has median {median:.1} Hz", n - harmonic));
+        }
+    }
+    for t in trends {
+        for (what, rho) in [("frequency", t.rho_frequency), ("amplitude", t.rho_amplitude)] {
+            if rho.abs() >= 0.7 {
+                lines.push(format!("config {}: residual {} with {what} (Spearman ρ = {rho:.2})", t.config, if rho > 0.0 { "grows" } else { "falls" }));
+            }
+        }
+    }
+    if let Some(worst) = recordings.first() {
+        lines.push(format!("worst recording {} ({}, {:.2} Hz): NRMSE {:.3}", worst.file, worst.config, worst.frequency_hz, worst.nrmse_fitted));
+    }
+    lines
+}
+
+/// Locate the residual of `model` (predicted force per recording) over `motions`, whose
+/// configurations are named by `configs`.
+pub fn locate_residuals(motions: &[Motion], configs: &[String], model: &[Vec<f64>]) -> Location {
+    let mut recordings: Vec<RecordingLocation> = motions.iter().zip(model).map(|(m, f)| locate_one(m, &configs[m.config], f)).collect();
     let mut trends = Vec::new();
-    for c in &calibration.configs {
-        let members: Vec<usize> = (0..campaign.recordings.len()).filter(|&i| campaign.recordings[i].config == c.name).collect();
-        if members.len() < 3 {
+    for name in configs {
+        let members: Vec<&RecordingLocation> = recordings.iter().filter(|r| &r.config == name).collect();
+        if members.is_empty() {
             continue;
         }
-        let nrmse: Vec<f64> = members.iter().map(|&i| recordings[i].nrmse_fitted).collect();
-        let pick = |f: fn(&super::calibrate::RecordingFit) -> f64| members.iter().map(|&i| f(&calibration.recordings[i])).collect::<Vec<f64>>();
+        let nrmse: Vec<f64> = members.iter().map(|r| r.nrmse_fitted).collect();
+        let rho = |pick: fn(&RecordingLocation) -> f64| {
+            if members.len() < 3 { f64::NAN } else { super::rank::spearman(&nrmse, &members.iter().map(|r| pick(r)).collect::<Vec<_>>()) }
+        };
         trends.push(ConfigTrend {
-            config: c.name.clone(),
-            rho_frequency: super::rank::spearman(&nrmse, &pick(|r| r.frequency_hz)),
-            rho_amplitude: super::rank::spearman(&nrmse, &pick(|r| r.amplitude_m)),
+            config: name.clone(),
+            n_recordings: members.len(),
+            nrmse_mean: nrmse.iter().sum::<f64>() / members.len() as f64,
+            rho_frequency: rho(|r| r.frequency_hz),
+            rho_amplitude: rho(|r| r.amplitude_m),
         });
     }
     recordings.sort_by(|a, b| b.nrmse_fitted.total_cmp(&a.nrmse_fitted));
-    Location { recordings, trends }
+    let summary = summary(&recordings, &trends);
+    Location { recordings, trends, summary }
+}
+
+/// Locate the residual of the bench calibration's fitted model over `campaign`.
+pub fn locate(campaign: &Campaign, calibration: &Calibration) -> Location {
+    let configs: Vec<String> = campaign.configs.iter().map(|c| c.name.clone()).collect();
+    let motions: Vec<Motion> = campaign
+        .recordings
+        .iter()
+        .enumerate()
+        .map(|(i, r)| Motion::new(r, configs.iter().position(|c| *c == r.config).unwrap_or(0), &calibration.kinematics[i]))
+        .collect();
+    let model: Vec<Vec<f64>> = (0..campaign.recordings.len()).map(|i| fitted_force(calibration, campaign, i)).collect();
+    locate_residuals(&motions, &configs, &model)
 }
 
 #[cfg(test)]
@@ -146,7 +260,7 @@ mod tests {
             model: NominalModel::InerterCoulomb,
             friction_n: 500.0,
             configs: vec![Config { name: "a".into(), inertance_kg: 1000.0 }],
-            recordings: vec![Recording { file: "r.csv".into(), config: "a".into(), time_s: t, displacement_m: x, force_n: f, warnings: vec![] }],
+            recordings: vec![Recording { file: "r.csv".into(), config: "a".into(), time_s: t, displacement_m: x, force_n: f, excluded: vec![], role: None, warnings: vec![] }],
         }
     }
 

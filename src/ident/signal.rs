@@ -37,6 +37,8 @@ pub enum Method {
 /// Kinematics of one record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
+    /// Smoothed displacement (m): the harmonic fit or the filter's value.
+    pub displacement_m: Vec<f64>,
     /// Velocity (m/s).
     pub velocity_mps: Vec<f64>,
     /// Acceleration (m/s²).
@@ -58,7 +60,7 @@ pub fn median_step(time_s: &[f64]) -> f64 {
 
 /// Hann-windowed, zero-padded periodogram of the mean-removed `x`: power per bin and
 /// the bin width (Hz).
-fn periodogram(x: &[f64], dt: f64) -> (Vec<f64>, f64) {
+pub fn periodogram(x: &[f64], dt: f64) -> (Vec<f64>, f64) {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
     let size = (2 * n).next_power_of_two();
@@ -118,10 +120,10 @@ pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
     // cubic over 1/8 of the period of the band edge keeps its acceleration within ~1%.
     let fastest = band_edge(&power, bin, 0.995).max(frequency_hz);
     let half = ((1.0 / (fastest * dt) / 16.0).round() as usize).max(3);
-    let (velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
+    let (displacement_m, velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
     let sorted = rank::sorted(x);
     let amplitude_m = 0.5 * (rank::percentile(&sorted, 0.99) - rank::percentile(&sorted, 0.01));
-    Kinematics { velocity_mps, accel_mps2, frequency_hz, amplitude_m, method: Method::SavitzkyGolay }
+    Kinematics { displacement_m, velocity_mps, accel_mps2, frequency_hz, amplitude_m, method: Method::SavitzkyGolay }
 }
 
 /// Frequency in `[f - bin, f + bin]` whose single-harmonic fit leaves the least residual
@@ -171,6 +173,7 @@ fn harmonic(time_s: &[f64], x: &[f64], frequency_hz: f64, n: usize) -> Option<Ki
         }
     }
     Some(Kinematics {
+        displacement_m: fitted,
         velocity_mps: velocity,
         accel_mps2: accel,
         frequency_hz,
@@ -179,8 +182,9 @@ fn harmonic(time_s: &[f64], x: &[f64], frequency_hz: f64, n: usize) -> Option<Ki
     })
 }
 
-/// First and second derivatives by a cubic Savitzky–Golay filter of half-width `half`.
-pub fn savitzky_golay(x: &[f64], dt: f64, half: usize) -> (Vec<f64>, Vec<f64>) {
+/// Smoothed value, first and second derivatives by a cubic Savitzky–Golay filter of
+/// half-width `half`.
+pub fn savitzky_golay(x: &[f64], dt: f64, half: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = x.len();
     let half = half.min((n - 1) / 2).max(2);
     let width = 2 * half + 1;
@@ -192,19 +196,24 @@ pub fn savitzky_golay(x: &[f64], dt: f64, half: usize) -> (Vec<f64>, Vec<f64>) {
         let (beta, _) = least_squares::solve(&columns, y).expect("polynomial columns are independent");
         [beta[0], beta[1], beta[2], beta[3]]
     };
-    let derivatives = |c: [f64; 4], u: f64| ((c[1] + 2.0 * c[2] * u + 3.0 * c[3] * u * u) / dt, (2.0 * c[2] + 6.0 * c[3] * u) / (dt * dt));
-    let (mut v, mut a) = (vec![0.0; n], vec![0.0; n]);
+    let derivatives = |c: [f64; 4], u: f64| {
+        (
+            c[0] + u * (c[1] + u * (c[2] + u * c[3])),
+            (c[1] + 2.0 * c[2] * u + 3.0 * c[3] * u * u) / dt,
+            (2.0 * c[2] + 6.0 * c[3] * u) / (dt * dt),
+        )
+    };
+    let (mut s, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for i in half..n - half {
-        let (vi, ai) = derivatives(fit(i - half), 0.0);
-        (v[i], a[i]) = (vi, ai);
+        (s[i], v[i], a[i]) = derivatives(fit(i - half), 0.0);
     }
     let (first, last) = (fit(0), fit(n - width));
     for i in 0..half {
-        (v[i], a[i]) = derivatives(first, i as f64 - half as f64);
+        (s[i], v[i], a[i]) = derivatives(first, i as f64 - half as f64);
         let j = n - half + i;
-        (v[j], a[j]) = derivatives(last, (i + 1) as f64);
+        (s[j], v[j], a[j]) = derivatives(last, (i + 1) as f64);
     }
-    (v, a)
+    (s, v, a)
 }
 
 #[cfg(test)]
@@ -235,9 +244,10 @@ mod tests {
             let t = i as f64 * dt;
             1.0 + 2.0 * t - 3.0 * t * t + 0.5 * t * t * t
         }).collect();
-        let (v, a) = savitzky_golay(&x, dt, 4);
+        let (s, v, a) = savitzky_golay(&x, dt, 4);
         for i in [0, 3, 25, 46, 49] {
             let t = i as f64 * dt;
+            assert!((s[i] - x[i]).abs() < 1e-12, "x[{i}]");
             assert!((v[i] - (2.0 - 6.0 * t + 1.5 * t * t)).abs() < 1e-9, "v[{i}]");
             assert!((a[i] - (-6.0 + 3.0 * t)).abs() < 1e-6, "a[{i}]");
         }

@@ -3,6 +3,7 @@
 
 pub mod bench_figures;
 pub mod compare;
+pub mod diagnose_report;
 pub mod document;
 pub mod exceedance;
 pub mod figures;

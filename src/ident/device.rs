@@ -1,0 +1,161 @@
+//! The device model of `nrev diagnose`: the nominal law of Eq. (5) plus candidate effects
+//! ([`super::effects`]), evaluated on a recording's prescribed motion.
+//!
+//! $$ F = b_c\,\ddot q + \Big(f_f + \sum_e \Phi_e\Big)\mathrm{sign}\,\dot q + \sum_e G_e(q,\dot q) $$
+//!
+//! with $b_c$ the inertance of the recording's configuration $c$, $f_f$ the Coulomb level
+//! (zero and not fitted for a pure-inertia nominal), $\Phi_e$ the friction levels and $G_e$
+//! the smooth forces of the law effects. Without a path effect the stroke is the driven
+//! terminal's motion, $q = x$; a path effect simulates $q$ and returns the transmitted
+//! force; sensor effects then act on the force channel.
+//!
+//! Simulated strokes take the set-valued Coulomb step of Moreau's time stepping
+//! ([`friction_step`]): no regularisation, sticking handled exactly at the step level.
+
+use super::effects::{Effect, Part, State};
+use super::motion::Motion;
+
+/// The law of one configuration with its effects' parameters.
+pub struct Law<'a> {
+    /// Inertance b (kg).
+    pub inertance_kg: f64,
+    /// Coulomb level f_f (N).
+    pub coulomb_n: f64,
+    /// Law effects and their parameters.
+    pub terms: Vec<(&'a dyn Effect, &'a [f64])>,
+}
+
+impl Law<'_> {
+    /// Total friction level at `state` (N, ≥ 0).
+    pub fn friction_n(&self, state: &State) -> f64 {
+        let extra: f64 = self.terms.iter().map(|(e, p)| e.friction_n(p, state, self.coulomb_n, self.inertance_kg)).sum();
+        (self.coulomb_n + extra).max(0.0)
+    }
+
+    /// Smooth (non-friction, non-inertial) force at `state` (N).
+    pub fn smooth_n(&self, state: &State) -> f64 {
+        self.terms.iter().map(|(e, p)| e.smooth_force_n(p, state)).sum()
+    }
+
+    /// Device force at `state` (N).
+    pub fn force_n(&self, state: &State) -> f64 {
+        let v = state.velocity_mps;
+        let direction = if v > 0.0 { 1.0 } else if v < 0.0 { -1.0 } else { 0.0 };
+        self.inertance_kg * state.accel_mps2 + self.friction_n(state) * direction + self.smooth_n(state)
+    }
+}
+
+/// Parameters of a device model: inertance per configuration, Coulomb level, and each
+/// effect's parameters (in the order of the model's effects).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// Inertance per configuration (kg).
+    pub inertance_kg: Vec<f64>,
+    /// Coulomb level (N).
+    pub coulomb_n: f64,
+    /// Parameters of each effect.
+    pub effects: Vec<Vec<f64>>,
+}
+
+/// One set-valued Coulomb step of a mass `mass_kg` with velocity `velocity_mps` under the
+/// smooth force `force_n`, friction `friction_n` opposing its velocity relative to
+/// `reference_mps`, over `h_s`: the new velocity. Sticks (returns the reference) when
+/// friction can hold the free motion within the step.
+pub fn friction_step(mass_kg: f64, velocity_mps: f64, force_n: f64, friction_n: f64, reference_mps: f64, h_s: f64) -> f64 {
+    let free = velocity_mps + h_s * force_n / mass_kg - reference_mps;
+    let hold = h_s * friction_n / mass_kg;
+    if free.abs() <= hold { reference_mps } else { reference_mps + free - hold * free.signum() }
+}
+
+/// Predict the recorded force of `motion` with `effects` and `params` into `out`.
+pub fn predict(effects: &[&dyn Effect], params: &Params, motion: &Motion, out: &mut Vec<f64>) {
+    out.clear();
+    out.resize(motion.len(), 0.0);
+    let law = Law {
+        inertance_kg: params.inertance_kg[motion.config],
+        coulomb_n: params.coulomb_n,
+        terms: effects.iter().zip(&params.effects).filter(|(e, _)| e.part() == Part::Law).map(|(e, p)| (*e, p.as_slice())).collect(),
+    };
+    match effects.iter().zip(&params.effects).find(|(e, _)| e.part() == Part::Path) {
+        Some((path, p)) => path.transmit(p, motion, &law, out),
+        None => {
+            for (i, f) in out.iter_mut().enumerate() {
+                *f = law.force_n(&State {
+                    displacement_m: motion.displacement_m[i],
+                    velocity_mps: motion.velocity_mps[i],
+                    accel_mps2: motion.accel_mps2[i],
+                    omega_rad_s: motion.omega_rad_s,
+                });
+            }
+        }
+    }
+    for (e, p) in effects.iter().zip(&params.effects) {
+        if e.part() == Part::Sensor {
+            e.sense(p, motion, out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn friction_step_sticks_when_friction_can_hold_and_slips_otherwise() {
+        // 1 kg, 1 ms: a 50 N push against 100 N of friction is held ...
+        assert_eq!(friction_step(1.0, 0.0, 50.0, 100.0, 0.0, 1e-3), 0.0);
+        // ... a 150 N push slips with the net 50 N.
+        assert!((friction_step(1.0, 0.0, 150.0, 100.0, 0.0, 1e-3) - 0.05).abs() < 1e-15);
+        // Moving at 1 m/s, friction decelerates at 100 m/s².
+        assert!((friction_step(1.0, 1.0, 0.0, 100.0, 0.0, 1e-3) - 0.9).abs() < 1e-12);
+        // Relative to a moving reference, the mass is dragged along.
+        assert_eq!(friction_step(1.0, 0.0, 0.0, 1e4, 2.0, 1e-3), 2.0);
+    }
+}
+
+#[cfg(test)]
+mod path_tests {
+    use super::*;
+    use crate::ident::effects::by_name;
+    use std::f64::consts::TAU;
+
+    /// A 10 Hz, 0.1 mm sinusoid sampled at 2 kHz.
+    pub fn sinusoid() -> Motion {
+        let (w, x0) = (TAU * 10.0, 1e-4);
+        let t: Vec<f64> = (0..2000).map(|i| i as f64 / 2000.0).collect();
+        Motion {
+            file: "s".into(),
+            config: 0,
+            dt_s: 1.0 / 2000.0,
+            displacement_m: t.iter().map(|t| x0 * (w * t).sin()).collect(),
+            velocity_mps: t.iter().map(|t| x0 * w * (w * t).cos()).collect(),
+            accel_mps2: t.iter().map(|t| -x0 * w * w * (w * t).sin()).collect(),
+            omega_rad_s: w,
+            force_n: vec![0.0; t.len()],
+            // Away from the reversals, as Motion::new scores.
+            scored: (100..2000).filter(|&i| ((w * i as f64 / 2000.0).cos()).abs() > 0.01).collect(),
+            force_spread_n: 1.0,
+            time_s: t,
+        }
+    }
+
+    /// Stiff paths reproduce the rigid law. They are checked without friction: with it,
+    /// each friction reversal rings the joint, the 400 Hz contact or the mount (whose mode
+    /// carries the inertance too) for a few samples, as it should.
+    #[test]
+    fn path_effects_tend_to_the_rigid_law() {
+        let m = sinusoid();
+        for (name, p, coulomb_n) in [("series_compliance", vec![1e12], 0.0), ("backlash", vec![1e-9], 0.0), ("rig_resonance", vec![1.0, 1e12, 0.5], 0.0)] {
+            let base = Params { inertance_kg: vec![1000.0], coulomb_n, effects: vec![] };
+            let mut rigid = Vec::new();
+            predict(&[], &base, &m, &mut rigid);
+            let e = by_name(name).unwrap();
+            let mut out = Vec::new();
+            predict(&[e], &Params { effects: vec![p], ..base.clone() }, &m, &mut out);
+            let worst = m.scored.iter().map(|&i| (out[i] - rigid[i]).abs()).fold(0.0, f64::max);
+            // Against the 395 N amplitude of the inertial force; the backlash contact, which
+            // only pushes, drops to zero for about one sample where the force changes sign.
+            assert!(worst < 0.035 * 395.0, "{name}: {worst} N off the rigid law");
+        }
+    }
+}

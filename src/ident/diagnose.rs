@@ -1,0 +1,436 @@
+//! `nrev diagnose`: when recordings and the nominal model differ, locate the mismatch,
+//! name the physics left out, fit it, and show the fit improve.
+//!
+//! 1. **Split** the recordings: roles from campaign.toml (`role = "fit"|"validation"`);
+//!    without any, every third recording of each configuration (ordered by frequency,
+//!    then amplitude) is held out.
+//! 2. **Calibrate** the nominal model on the fitting recordings: inertance per
+//!    configuration and, for `inerter_coulomb`, one Coulomb level
+//!    ([`super::selection::fit`] with no effects), so that a miscalibrated nominal value is
+//!    never mistaken for missing physics.
+//! 3. **Locate** its residual on every recording ([`super::location`]).
+//! 4. **Select** effects from [`super::effects::LIBRARY`] by forward steps: at each step
+//!    every admissible effect is fitted on top of the current model (all parameters
+//!    re-fitted) and the one with the lowest BIC among those that beat the current model
+//!    ([`super::selection::compare`]) is added; after each addition every earlier effect
+//!    is tried for removal. Effects whose fits are within 2 of the chosen one's BIC are
+//!    reported as indistinguishable on these recordings. Up to `max_effects` effects; none
+//!    when nothing beats the calibrated nominal beyond the noise.
+
+use super::campaign::{Campaign, NominalModel, Role};
+use super::device::{Params, predict};
+use super::effects::{Effect, LIBRARY, Scales};
+use super::location::{Location, locate_residuals};
+use super::motion::Motion;
+use super::selection::{Data, Evidence, Fitted, admissible, compare, fit};
+use super::signal::kinematics;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Knobs of a diagnosis.
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct Options {
+    /// Most effects added to the nominal model.
+    pub max_effects: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self { max_effects: 3 }
+    }
+}
+
+/// A configuration's calibrated inertance. Field names are JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConfigInertance {
+    /// Name.
+    pub name: String,
+    /// Fitted inertance (kg).
+    pub inertance_kg: f64,
+    /// Its 95% interval.
+    pub inertance_ci95: [f64; 2],
+    /// Value in campaign.toml (kg).
+    pub nominal_inertance_kg: f64,
+}
+
+/// The shared parameters of a fitted model.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModelSummary {
+    /// Nominal model name.
+    pub model: &'static str,
+    /// Inertance per configuration.
+    pub configs: Vec<ConfigInertance>,
+    /// Coulomb level (N; null for a pure-inertia nominal).
+    pub friction_n: Option<f64>,
+    /// Its 95% interval.
+    pub friction_ci95: Option<[f64; 2]>,
+    /// NRMSE on the fitting recordings.
+    pub nrmse: f64,
+    /// NRMSE on the held-out recordings.
+    pub nrmse_validation: f64,
+}
+
+/// Why an effect was named.
+#[derive(Debug, Clone, Serialize)]
+pub struct EffectEvidence {
+    /// Selection step at which it was added (1-based).
+    pub step: usize,
+    /// ΔBIC of adding it (negative favours it).
+    pub delta_bic: f64,
+    /// Held-out weighted RSS with it over without it.
+    pub validation_rss_ratio: f64,
+    /// Largest ratio that counted as beyond noise.
+    pub validation_threshold: f64,
+    /// NRMSE on the fitting recordings before and after adding it.
+    pub nrmse_before: f64,
+    /// After.
+    pub nrmse_after: f64,
+    /// Other effects that fitted as well (ΔBIC within 2): indistinguishable here.
+    pub indistinguishable_from: Vec<&'static str>,
+}
+
+/// An identified effect. Field names are JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct IdentifiedEffect {
+    /// Library name.
+    pub name: &'static str,
+    /// Physical meaning.
+    pub meaning: &'static str,
+    /// Parameters (SI, names from the library).
+    pub params: BTreeMap<&'static str, f64>,
+    /// 95% intervals.
+    pub ci95: BTreeMap<&'static str, [f64; 2]>,
+    /// Evidence.
+    pub evidence: EffectEvidence,
+}
+
+/// One candidate tried at one step.
+#[derive(Debug, Clone, Serialize)]
+pub struct CandidateScore {
+    /// Step (1-based).
+    pub step: usize,
+    /// Effects of the model tried.
+    pub effects: Vec<&'static str>,
+    /// NRMSE on the fitting recordings.
+    pub nrmse: f64,
+    /// NRMSE on the held-out recordings.
+    pub nrmse_validation: f64,
+    /// ΔBIC against the step's current model.
+    pub delta_bic: f64,
+    /// Whether it beat the current model.
+    pub better: bool,
+    /// Time spent fitting it (s).
+    pub seconds: f64,
+}
+
+/// Fit quality, nominal and augmented. Field names are JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitSummary {
+    /// Calibrated nominal, fitting recordings.
+    pub nrmse_nominal: f64,
+    /// Augmented, fitting recordings.
+    pub nrmse_augmented: f64,
+    /// Calibrated nominal, held-out recordings.
+    pub nrmse_nominal_validation: f64,
+    /// Augmented, held-out recordings.
+    pub nrmse_augmented_validation: f64,
+    /// Per recording: file, role, NRMSE nominal, NRMSE augmented.
+    pub recordings: Vec<RecordingFit>,
+}
+
+/// Per-recording fit. Field names are JSON keys.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingFit {
+    /// File.
+    pub file: String,
+    /// `fit` or `validation`.
+    pub role: &'static str,
+    /// NRMSE of the calibrated nominal.
+    pub nrmse_nominal: f64,
+    /// NRMSE of the augmented model.
+    pub nrmse_augmented: f64,
+}
+
+/// The diagnosis. Field names are the JSON keys of `nrev diagnose --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Diagnosis {
+    /// Campaign name.
+    pub campaign: String,
+    /// The calibrated nominal model.
+    pub nominal: ModelSummary,
+    /// Where the nominal's residual lives.
+    pub location: Location,
+    /// Effects named, in order of selection (empty: no missing physics found).
+    pub effects: Vec<IdentifiedEffect>,
+    /// Fit quality.
+    pub fit: FitSummary,
+    /// The augmented model's shared parameters.
+    pub augmented: ModelSummary,
+    /// Every candidate model tried.
+    pub candidates: Vec<CandidateScore>,
+}
+
+/// What the figures and the device file need besides the diagnosis.
+pub struct Details {
+    /// Every recording, fitting ones first.
+    pub motions: Vec<Motion>,
+    /// Roles, same order.
+    pub roles: Vec<Role>,
+    /// Predicted force of the nominal, same order.
+    pub nominal_force: Vec<Vec<f64>>,
+    /// Predicted force of the augmented model, same order.
+    pub augmented_force: Vec<Vec<f64>>,
+    /// Configuration names.
+    pub configs: Vec<String>,
+}
+
+fn roles(campaign: &Campaign, frequency_hz: &[f64], amplitude_m: &[f64]) -> Vec<Role> {
+    if campaign.recordings.iter().any(|r| r.role.is_some()) {
+        return campaign.recordings.iter().map(|r| r.role.unwrap_or(Role::Fit)).collect();
+    }
+    let mut roles = vec![Role::Fit; campaign.recordings.len()];
+    for config in &campaign.configs {
+        let mut members: Vec<usize> = (0..campaign.recordings.len()).filter(|&i| campaign.recordings[i].config == config.name).collect();
+        members.sort_by(|&a, &b| frequency_hz[a].total_cmp(&frequency_hz[b]).then(amplitude_m[a].total_cmp(&amplitude_m[b])));
+        for (k, &i) in members.iter().enumerate() {
+            if k % 3 == 1 {
+                roles[i] = Role::Validation;
+            }
+        }
+    }
+    roles
+}
+
+fn scales(motions: &[Motion], inertance_kg: &[f64], friction_n: f64) -> Scales {
+    let rms = |pick: fn(&Motion) -> &Vec<f64>| {
+        let (sum, n) = motions.iter().fold((0.0, 0usize), |(s, n), m| (s + pick(m).iter().map(|v| v * v).sum::<f64>(), n + m.len()));
+        (sum / n.max(1) as f64).sqrt().max(1e-12)
+    };
+    let spread = motions.iter().map(|m| m.force_spread_n).sum::<f64>() / motions.len().max(1) as f64;
+    let (lo, hi) = inertance_kg.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    Scales {
+        force_n: spread,
+        velocity_mps: rms(|m| &m.velocity_mps),
+        displacement_m: rms(|m| &m.displacement_m),
+        accel_mps2: rms(|m| &m.accel_mps2),
+        friction_n,
+        inertance_kg: [lo.max(1e-3), hi.max(1e-3)],
+        max_excitation_hz: motions.iter().map(|m| m.omega_rad_s / std::f64::consts::TAU).fold(0.0, f64::max).max(1e-3),
+        sample_hz: 1.0 / motions.iter().map(|m| m.dt_s).fold(f64::INFINITY, f64::min),
+    }
+}
+
+fn summarise_model(campaign: &Campaign, f: &Fitted, coulomb: bool) -> ModelSummary {
+    ModelSummary {
+        model: campaign.model.name(),
+        configs: campaign
+            .configs
+            .iter()
+            .enumerate()
+            .map(|(c, config)| {
+                ConfigInertance {
+                    name: config.name.clone(),
+                    inertance_kg: f.params.inertance_kg[c],
+                    inertance_ci95: [f.lower_95.inertance_kg[c], f.upper_95.inertance_kg[c]],
+                    nominal_inertance_kg: config.inertance_kg,
+                }
+            })
+            .collect(),
+        friction_n: coulomb.then_some(f.params.coulomb_n),
+        friction_ci95: coulomb.then_some([f.lower_95.coulomb_n, f.upper_95.coulomb_n]),
+        nrmse: f.nrmse_fit(),
+        nrmse_validation: f.nrmse_validation(),
+    }
+}
+
+fn evidence_of(step: usize, e: &Evidence, nrmse_before: f64, nrmse_after: f64, indistinguishable_from: Vec<&'static str>) -> EffectEvidence {
+    EffectEvidence {
+        step,
+        delta_bic: e.delta_bic,
+        validation_rss_ratio: e.validation_rss_ratio,
+        validation_threshold: e.validation_threshold,
+        nrmse_before,
+        nrmse_after,
+        indistinguishable_from,
+    }
+}
+
+fn predictions(f: &Fitted, motions: &[Motion]) -> Vec<Vec<f64>> {
+    motions
+        .iter()
+        .map(|m| {
+            let mut out = Vec::new();
+            predict(&f.effects, &f.params, m, &mut out);
+            out
+        })
+        .collect()
+}
+
+fn nrmse_of(motion: &Motion, predicted: &[f64]) -> f64 {
+    let sum: f64 = motion.scored.iter().map(|&i| ((motion.force_n[i] - predicted[i]) / motion.force_spread_n).powi(2)).sum();
+    (sum / motion.scored.len().max(1) as f64).sqrt()
+}
+
+/// Diagnose `campaign`.
+pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagnosis, Details)> {
+    let configs: Vec<String> = campaign.configs.iter().map(|c| c.name.clone()).collect();
+    let kinematics: Vec<_> = campaign.recordings.iter().map(|r| kinematics(&r.time_s, &r.displacement_m)).collect();
+    let frequency: Vec<f64> = kinematics.iter().map(|k| k.frequency_hz).collect();
+    let amplitude: Vec<f64> = kinematics.iter().map(|k| k.amplitude_m).collect();
+    let roles = roles(campaign, &frequency, &amplitude);
+    let mut fit_motions = Vec::new();
+    let mut validation_motions = Vec::new();
+    for (i, r) in campaign.recordings.iter().enumerate() {
+        let config = configs.iter().position(|c| *c == r.config).expect("configs are checked when loading");
+        let motion = Motion::new(r, config, &kinematics[i]);
+        if motion.scored.len() < 16 {
+            anyhow::bail!("{}: fewer than 16 usable samples (away from reversals, outside excluded rows)", r.file);
+        }
+        match roles[i] {
+            Role::Fit => fit_motions.push(motion),
+            Role::Validation => validation_motions.push(motion),
+        }
+    }
+    for (c, name) in configs.iter().enumerate() {
+        let has_fit = fit_motions.iter().any(|m| m.config == c);
+        let has_any = fit_motions.iter().chain(&validation_motions).any(|m| m.config == c);
+        if has_any && !has_fit {
+            anyhow::bail!("config {name}: every recording is held out for validation; at least one must be used for fitting");
+        }
+    }
+    let coulomb_nominal = campaign.model == NominalModel::InerterCoulomb;
+    let nominal_inertance: Vec<f64> = campaign.configs.iter().map(|c| c.inertance_kg).collect();
+    let mut data = Data {
+        scales: scales(&fit_motions, &nominal_inertance, campaign.friction_n),
+        fit: fit_motions,
+        validation: validation_motions,
+        n_configs: configs.len(),
+        coulomb_nominal,
+    };
+    let start = Params { inertance_kg: nominal_inertance, coulomb_n: campaign.friction_n, effects: vec![] };
+    let nominal = fit(&data, &[], &start).ok_or_else(|| anyhow::anyhow!("the nominal model cannot be evaluated on these recordings"))?;
+    data.scales = scales(&data.fit, &nominal.params.inertance_kg, nominal.params.coulomb_n);
+
+    let mut candidates = Vec::new();
+    let mut current = nominal.clone();
+    let mut added: Vec<(&'static str, EffectEvidence)> = Vec::new();
+    for step in 1..=options.max_effects {
+        let mut tried: Vec<(Fitted, Evidence)> = Vec::new();
+        for effect in LIBRARY.iter().copied().filter(|e| admissible(*e, &current.effects, coulomb_nominal)) {
+            let effects: Vec<&'static dyn Effect> = current.effects.iter().copied().chain([effect]).collect();
+            let clock = std::time::Instant::now();
+            if let Some(f) = fit(&data, &effects, &current.params) {
+                let evidence = compare(&f, &current);
+                candidates.push(CandidateScore {
+                    step,
+                    effects: f.names(),
+                    nrmse: f.nrmse_fit(),
+                    nrmse_validation: f.nrmse_validation(),
+                    delta_bic: evidence.delta_bic,
+                    better: evidence.better,
+                    seconds: clock.elapsed().as_secs_f64(),
+                });
+                tried.push((f, evidence));
+            }
+        }
+        let Some(best) = tried.iter().filter(|(_, e)| e.better).min_by(|a, b| a.1.delta_bic.total_cmp(&b.1.delta_bic)) else {
+            break;
+        };
+        let aliases: Vec<&'static str> = tried
+            .iter()
+            .filter(|(f, e)| e.better && f.names() != best.0.names() && (e.delta_bic - best.1.delta_bic).abs() < 2.0)
+            .filter_map(|(f, _)| f.effects.last().map(|e| e.name()))
+            .collect();
+        let name = best.0.effects.last().map_or("", |e| e.name());
+        added.push((name, evidence_of(step, &best.1, current.nrmse_fit(), best.0.nrmse_fit(), aliases)));
+        current = best.0.clone();
+        // Backward check: an earlier effect the new one makes redundant goes.
+        for k in (0..current.effects.len().saturating_sub(1)).rev() {
+            let mut reduced_effects = current.effects.clone();
+            reduced_effects.remove(k);
+            let mut reduced_start = current.params.clone();
+            reduced_start.effects.remove(k);
+            if let Some(reduced) = fit(&data, &reduced_effects, &reduced_start) {
+                if !compare(&current, &reduced).better {
+                    let name = current.effects[k].name();
+                    added.retain(|a| a.0 != name);
+                    current = reduced;
+                }
+            }
+        }
+    }
+
+    let all: Vec<Motion> = data.fit.iter().chain(&data.validation).cloned().collect();
+    let roles_ordered: Vec<Role> = data.fit.iter().map(|_| Role::Fit).chain(data.validation.iter().map(|_| Role::Validation)).collect();
+    let nominal_force = predictions(&nominal, &all);
+    let augmented_force = predictions(&current, &all);
+    let location = locate_residuals(&all, &configs, &nominal_force);
+    let effects = current
+        .effects
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let evidence = added.iter().find(|a| a.0 == e.name()).map(|a| a.1.clone()).expect("every effect of the model was added by a step");
+            let p = &current.params.effects[k];
+            let (lo, hi) = (&current.lower_95.effects[k], &current.upper_95.effects[k]);
+            IdentifiedEffect {
+                name: e.name(),
+                meaning: e.meaning(),
+                params: e.params().iter().zip(p).map(|(d, v)| (d.name, *v)).collect(),
+                ci95: e.params().iter().enumerate().map(|(j, d)| (d.name, [lo[j], hi[j]])).collect(),
+                evidence,
+            }
+        })
+        .collect();
+    let recordings = all
+        .iter()
+        .enumerate()
+        .map(|(i, m)| RecordingFit {
+            file: m.file.clone(),
+            role: if roles_ordered[i] == Role::Fit { "fit" } else { "validation" },
+            nrmse_nominal: nrmse_of(m, &nominal_force[i]),
+            nrmse_augmented: nrmse_of(m, &augmented_force[i]),
+        })
+        .collect();
+    let diagnosis = Diagnosis {
+        campaign: campaign.name.clone(),
+        nominal: summarise_model(campaign, &nominal, coulomb_nominal),
+        location,
+        effects,
+        fit: FitSummary {
+            nrmse_nominal: nominal.nrmse_fit(),
+            nrmse_augmented: current.nrmse_fit(),
+            nrmse_nominal_validation: nominal.nrmse_validation(),
+            nrmse_augmented_validation: current.nrmse_validation(),
+            recordings,
+        },
+        augmented: summarise_model(campaign, &current, coulomb_nominal),
+        candidates,
+    };
+    Ok((diagnosis, Details { motions: all, roles: roles_ordered, nominal_force, augmented_force, configs }))
+}
+#[cfg(test)]
+mod dev {
+    #[test]
+    #[ignore]
+    fn dev_eval_truth() {
+        use super::*;
+        let c = crate::ident::campaign::load(std::path::Path::new(&std::env::var("DEV_DIR").unwrap())).unwrap();
+        let name = std::env::var("DEV_EFFECT").unwrap();
+        let p: Vec<f64> = std::env::var("DEV_P").unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        let b: Vec<f64> = std::env::var("DEV_B").unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        let f: f64 = std::env::var("DEV_F").unwrap().parse().unwrap();
+        let e = crate::ident::effects::by_name(&name).unwrap();
+        let configs: Vec<String> = c.configs.iter().map(|c| c.name.clone()).collect();
+        for r in &c.recordings {
+            let k = kinematics(&r.time_s, &r.displacement_m);
+            let m = Motion::new(r, configs.iter().position(|x| *x == r.config).unwrap(), &k);
+            let mut out = Vec::new();
+            predict(&[e], &Params { inertance_kg: b.clone(), coulomb_n: f, effects: vec![p.clone()] }, &m, &mut out);
+            let mut out0 = Vec::new();
+            predict(&[], &Params { inertance_kg: b.clone(), coulomb_n: f, effects: vec![] }, &m, &mut out0);
+            println!("{} nrmse effect {:.4} nominal {:.4}", r.file, nrmse_of(&m, &out), nrmse_of(&m, &out0));
+        }
+    }
+}

@@ -1,0 +1,86 @@
+//! `backlash`: a dead band of total width $g$ in the drive, between the driven terminal
+//! $x$ and the flywheel stroke $q$.
+//!
+//! $$ b\,\ddot q + \Phi\,\mathrm{sign}\,\dot q + G(q,\dot q) = F_c,\qquad
+//!    F_c = \begin{cases} k_c(\delta - \tfrac g2\mathrm{sign}\,\delta) + c_c(\dot x - \dot q) & |\delta| > g/2 \\ 0 & \text{otherwise}\end{cases},
+//!    \quad \delta = x - q, $$
+//!
+//! with `gap_m` = $g$ (m) and the recorded force $F_c$, which can only push
+//! ($F_c\,\mathrm{sign}\,\delta \ge 0$). The contact is stiff and well damped: its mode with
+//! the configuration's inertance is at 400 Hz with damping ratio 0.5
+//! ($k_c = b(2\pi\,400)^2$, $c_c = 2\cdot0.5\sqrt{k_c b}$): above the 1–20 Hz excitation band,
+//! below the Nyquist frequency of a 2 kHz rig, so an impact shows as a short pulse over a
+//! few samples instead of a single-sample impulse. (A rigid, perfectly plastic impact
+//! gives pulses of order $b\sqrt{2g\Delta a}/\Delta t$ — mega-newtons at 20 Hz — that no
+//! load cell records.) Its residual lives just after each force reversal: the force drops
+//! out while the gap is crossed, then overshoots. Symplectic sub-steps resolve the
+//! contact mode ([`Motion::substeps`]).
+
+use super::super::device::{Law, friction_step};
+use super::super::motion::Motion;
+use super::{Effect, Param, Part, Scales, State, log_spaced};
+use std::f64::consts::TAU;
+
+/// See the module docs.
+pub struct Backlash;
+
+/// Frequency of the contact mode with the configuration's inertance (Hz).
+pub const CONTACT_HZ: f64 = 400.0;
+
+/// Damping ratio of the contact.
+pub const CONTACT_DAMPING_RATIO: f64 = 0.5;
+
+const PARAMS: &[Param] = &[Param { name: "gap_m", lower: 1e-9, upper: 0.1, log: true }];
+
+impl Effect for Backlash {
+    fn name(&self) -> &'static str {
+        "backlash"
+    }
+    fn meaning(&self) -> &'static str {
+        "a dead band of total width g in the drive"
+    }
+    fn part(&self) -> Part {
+        Part::Path
+    }
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+    fn starts(&self, s: &Scales) -> Vec<Vec<f64>> {
+        log_spaced(0.003 * s.displacement_m, 0.3 * s.displacement_m, 9).into_iter().map(|g| vec![g]).collect()
+    }
+    fn scale(&self, s: &Scales) -> Vec<f64> {
+        vec![0.1 * s.displacement_m]
+    }
+    fn transmit(&self, p: &[f64], motion: &Motion, law: &Law, force_n: &mut [f64]) {
+        let (half_gap, b) = (0.5 * p[0], law.inertance_kg);
+        let omega_c = TAU * CONTACT_HZ;
+        let (k, c) = (b * omega_c * omega_c, 2.0 * CONTACT_DAMPING_RATIO * b * omega_c);
+        let n_sub = motion.substeps(omega_c).unwrap_or(64);
+        let h = motion.dt_s / n_sub as f64;
+        let state = |q: f64, u: f64, a: f64| State { displacement_m: q, velocity_mps: u, accel_mps2: a, omega_rad_s: motion.omega_rad_s };
+        // Start in contact on the side the rigid device force pushes.
+        let f0 = law.force_n(&state(motion.displacement_m[0], motion.velocity_mps[0], motion.accel_mps2[0]));
+        let side = if f0 < 0.0 { -1.0 } else { 1.0 };
+        let (mut q, mut u, mut a) = (motion.displacement_m[0] - side * (half_gap + f0.abs() / k), motion.velocity_mps[0], motion.accel_mps2[0]);
+        force_n[0] = f0;
+        for i in 0..motion.len() - 1 {
+            let mut contact = 0.0;
+            for s in 1..=n_sub {
+                let (x, v) = motion.terminal_at(i, s as f64 / n_sub as f64);
+                let delta = x - q;
+                contact = if delta.abs() > half_gap {
+                    let f = k * (delta - half_gap * delta.signum()) + c * (v - u);
+                    if f * delta.signum() > 0.0 { f } else { 0.0 }
+                } else {
+                    0.0
+                };
+                let st = state(q, u, a);
+                let u_new = friction_step(b, u, contact - law.smooth_n(&st), law.friction_n(&st), 0.0, h);
+                a = (u_new - u) / h;
+                u = u_new;
+                q += h * u;
+            }
+            force_n[i + 1] = contact;
+        }
+    }
+}

@@ -1,0 +1,95 @@
+//! `rig_resonance`: the measuring terminal's base moves on its mounts (a test-rig mode),
+//! so the device stroke is $q = x - y$ with $y$ the base motion.
+//!
+//! $$ m_b\ddot y + c_b\dot y + k_b y = F,\qquad
+//!    F = b(\ddot x - \ddot y) + \Phi\,\mathrm{sign}(\dot x - \dot y) + G(q, \dot q), $$
+//!
+//! with `base_mass_kg` = $m_b$, `base_stiffness_n_per_m` = $k_b$,
+//! `base_damping_ratio` = $\zeta_b$, $c_b = 2\zeta_b\sqrt{k_b m_b}$; the load cell between
+//! device and base records $F$. Eliminating $F$:
+//! $(m_b + b)\ddot y = b\ddot x + \Phi\,\mathrm{sign}(\dot x - \dot y) + G - c_b\dot y - k_b y$,
+//! stepped with the set-valued Coulomb step on the relative velocity: symplectic
+//! sub-steps when the base mode $\sqrt{k_b/m_b}$ can be resolved ([`Motion::substeps`]),
+//! otherwise 64 sub-steps with the mount force taken at the end of the step (implicit:
+//! a base too light to resolve is a massless spring, as far as the samples can tell). With $m_b \to 0$ it
+//! reduces to a series spring $k_b$: the base mass and its damping are what tell a rig
+//! mode apart.
+
+use super::super::device::{Law, friction_step};
+use super::super::motion::Motion;
+use super::{Effect, Param, Part, Scales, State, log_spaced};
+use std::f64::consts::TAU;
+
+/// See the module docs.
+pub struct RigResonance;
+
+const PARAMS: &[Param] = &[
+    Param { name: "base_mass_kg", lower: 0.1, upper: 1e6, log: true },
+    Param { name: "base_stiffness_n_per_m", lower: 1e3, upper: 1e13, log: true },
+    Param { name: "base_damping_ratio", lower: 1e-3, upper: 2.0, log: true },
+];
+
+impl Effect for RigResonance {
+    fn name(&self) -> &'static str {
+        "rig_resonance"
+    }
+    fn meaning(&self) -> &'static str {
+        "the measuring terminal's base moves on its mounts (a test-rig mode)"
+    }
+    fn part(&self) -> Part {
+        Part::Path
+    }
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+    fn starts(&self, s: &Scales) -> Vec<Vec<f64>> {
+        let mut starts = Vec::new();
+        for mass in [0.01, 0.3, 1.0, 3.0] {
+            for multiple in log_spaced(1.5, 12.0, 5) {
+                for zeta in [0.05, 0.3] {
+                    let m = mass * s.inertance_kg[1];
+                    starts.push(vec![m, m * (TAU * multiple * s.max_excitation_hz).powi(2), zeta]);
+                }
+            }
+        }
+        starts
+    }
+    fn scale(&self, s: &Scales) -> Vec<f64> {
+        vec![s.inertance_kg[1], s.inertance_kg[1] * (TAU * 3.0 * s.max_excitation_hz).powi(2), 0.05]
+    }
+    fn transmit(&self, p: &[f64], motion: &Motion, law: &Law, force_n: &mut [f64]) {
+        let (m, k, zeta, b) = (p[0], p[1], p[2], law.inertance_kg);
+        let c = 2.0 * zeta * (k * m).sqrt();
+        let resolved = motion.substeps((k / m).sqrt());
+        let n_sub = resolved.unwrap_or(64);
+        let h = motion.dt_s / n_sub as f64;
+        let state = |q: f64, dq: f64, a: f64| State { displacement_m: q, velocity_mps: dq, accel_mps2: a, omega_rad_s: motion.omega_rad_s };
+        // Start with the base statically deflected by the rigid device force.
+        let f0 = law.force_n(&state(motion.displacement_m[0], motion.velocity_mps[0], motion.accel_mps2[0]));
+        let (mut y, mut u) = (f0 / k, 0.0);
+        let mut relative_accel = motion.accel_mps2[0];
+        force_n[0] = f0;
+        for i in 0..motion.len() - 1 {
+            let mut force = 0.0;
+            for s in 1..=n_sub {
+                let theta = s as f64 / n_sub as f64;
+                let (x, v) = motion.terminal_at(i, theta);
+                let a = motion.accel_at(i, theta);
+                let st = state(x - y, v - u, relative_accel);
+                let u_new = if resolved.is_some() {
+                    friction_step(m + b, u, b * a + law.smooth_n(&st) - c * u - k * y, law.friction_n(&st), v, h)
+                } else {
+                    // (m + b)(u' − u)/h = b a + G − c u' − k(y + h u') + Φ sign(v − u').
+                    let mass = m + b + c * h + k * h * h;
+                    friction_step(mass, (m + b) * u / mass, b * a + law.smooth_n(&st) - k * y, law.friction_n(&st), v, h)
+                };
+                let base_accel = (u_new - u) / h;
+                relative_accel = a - base_accel;
+                u = u_new;
+                y += h * u;
+                force = m * base_accel + c * u + k * y;
+            }
+            force_n[i + 1] = force;
+        }
+    }
+}

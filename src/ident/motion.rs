@@ -1,0 +1,141 @@
+//! One recording as the device models of `nrev diagnose` see it: the prescribed motion of
+//! the driven terminal (smoothed displacement, velocity, acceleration from
+//! [`super::signal`]), the measured force, and which samples are scored.
+//!
+//! Scored samples are those away from velocity reversals (as in [`super::calibrate`]),
+//! outside rows the campaign excludes, and after the first 5% of the record: a model that
+//! simulates internal dynamics (series compliance, backlash, rig resonance) starts from a
+//! guessed state, and its start-up transient must not count against it.
+//!
+//! Between samples the terminal moves on the cubic Hermite interpolant of displacement and
+//! velocity, so simulations can take sub-steps.
+
+use super::calibrate::away_from_reversals;
+use super::campaign::Recording;
+use super::signal::Kinematics;
+use std::f64::consts::TAU;
+
+/// Share of the record left out at its start.
+const WARM_UP: f64 = 0.05;
+
+/// A recording prepared for model evaluation.
+#[derive(Debug, Clone)]
+pub struct Motion {
+    /// File name.
+    pub file: String,
+    /// Index of its configuration in the campaign.
+    pub config: usize,
+    /// Sample step (s).
+    pub dt_s: f64,
+    /// Time (s).
+    pub time_s: Vec<f64>,
+    /// Smoothed displacement (m).
+    pub displacement_m: Vec<f64>,
+    /// Velocity (m/s).
+    pub velocity_mps: Vec<f64>,
+    /// Acceleration (m/s²).
+    pub accel_mps2: Vec<f64>,
+    /// Excitation circular frequency ω (rad/s): the dominant tone.
+    pub omega_rad_s: f64,
+    /// Measured force (N).
+    pub force_n: Vec<f64>,
+    /// Indices of the scored samples.
+    pub scored: Vec<usize>,
+    /// RMS of the measured force about its mean over the scored samples (N).
+    pub force_spread_n: f64,
+}
+
+impl Motion {
+    /// Prepare `recording` (configuration index `config`) with its kinematics.
+    pub fn new(recording: &Recording, config: usize, kinematics: &Kinematics) -> Self {
+        let n = recording.force_n.len();
+        let start = (WARM_UP * n as f64).ceil() as usize;
+        let scored: Vec<usize> = away_from_reversals(kinematics)
+            .into_iter()
+            .filter(|&i| i >= start && !recording.excluded.get(i).copied().unwrap_or(false))
+            .collect();
+        let mean = scored.iter().map(|&i| recording.force_n[i]).sum::<f64>() / scored.len().max(1) as f64;
+        let spread = (scored.iter().map(|&i| (recording.force_n[i] - mean).powi(2)).sum::<f64>() / scored.len().max(1) as f64).sqrt();
+        Self {
+            file: recording.file.clone(),
+            config,
+            dt_s: super::signal::median_step(&recording.time_s),
+            time_s: recording.time_s.clone(),
+            displacement_m: kinematics.displacement_m.clone(),
+            velocity_mps: kinematics.velocity_mps.clone(),
+            accel_mps2: kinematics.accel_mps2.clone(),
+            omega_rad_s: TAU * kinematics.frequency_hz,
+            force_n: recording.force_n.clone(),
+            scored,
+            force_spread_n: spread.max(f64::MIN_POSITIVE),
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether the record is empty.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Terminal displacement and velocity at fraction `theta` ∈ [0, 1] of the interval
+    /// from sample `i` to `i + 1` (cubic Hermite).
+    pub fn terminal_at(&self, i: usize, theta: f64) -> (f64, f64) {
+        let j = (i + 1).min(self.len() - 1);
+        let h = self.time_s[j] - self.time_s[i];
+        let (x0, x1, v0, v1) = (self.displacement_m[i], self.displacement_m[j], self.velocity_mps[i], self.velocity_mps[j]);
+        let (t, t2, t3) = (theta, theta * theta, theta * theta * theta);
+        let x = (2.0 * t3 - 3.0 * t2 + 1.0) * x0 + (t3 - 2.0 * t2 + t) * h * v0 + (-2.0 * t3 + 3.0 * t2) * x1 + (t3 - t2) * h * v1;
+        let v = if h > 0.0 {
+            ((6.0 * t2 - 6.0 * t) * (x0 - x1)) / h + (3.0 * t2 - 4.0 * t + 1.0) * v0 + (3.0 * t2 - 2.0 * t) * v1
+        } else {
+            v0
+        };
+        (x, v)
+    }
+
+    /// Terminal acceleration at fraction `theta` of the interval from sample `i` (linear).
+    pub fn accel_at(&self, i: usize, theta: f64) -> f64 {
+        let j = (i + 1).min(self.len() - 1);
+        (1.0 - theta) * self.accel_mps2[i] + theta * self.accel_mps2[j]
+    }
+
+    /// Sub-steps per sample interval that resolve a mode of `omega_rad_s` with explicit
+    /// (symplectic) steps, ω·h ≤ 0.3, at least 4; `None` beyond 64, where the mode is
+    /// far above anything the samples can show.
+    pub fn substeps(&self, omega_rad_s: f64) -> Option<usize> {
+        let n = (omega_rad_s * self.dt_s / 0.3).ceil();
+        (n <= 64.0).then(|| (n as usize).max(4))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_interpolation_reproduces_a_cubic_motion() {
+        let t: Vec<f64> = (0..10).map(|i| i as f64 * 0.1).collect();
+        let x: Vec<f64> = t.iter().map(|t| t * t * t - t).collect();
+        let v: Vec<f64> = t.iter().map(|t| 3.0 * t * t - 1.0).collect();
+        let m = Motion {
+            file: "m".into(),
+            config: 0,
+            dt_s: 0.1,
+            time_s: t,
+            displacement_m: x,
+            velocity_mps: v,
+            accel_mps2: vec![0.0; 10],
+            omega_rad_s: 1.0,
+            force_n: vec![0.0; 10],
+            scored: vec![],
+            force_spread_n: 1.0,
+        };
+        let (x, v) = m.terminal_at(3, 0.4);
+        let tt: f64 = 0.34;
+        assert!((x - (tt.powi(3) - tt)).abs() < 1e-12 && (v - (3.0 * tt * tt - 1.0)).abs() < 1e-12);
+    }
+}

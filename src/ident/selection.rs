@@ -1,0 +1,299 @@
+//! Fitting device models to recordings and choosing between them honestly.
+//!
+//! **Fit.** Parameters (inertance per configuration, Coulomb level unless the nominal is
+//! pure inertia, each effect's parameters) minimise the weighted residual
+//! $\sum_r \sum_{i} \big((F_{ri} - \hat F_{ri})/s_r\big)^2$ over the scored samples of the
+//! *fitting* recordings, $s_r$ the RMS force of recording $r$ (so a friction test counts
+//! as much as a 20 Hz test), by [`super::levenberg_marquardt`] from several starts.
+//! Dynamic effects are fitted by simulating them ([`super::device::predict`]). Each
+//! effect proposes a grid of starts; all are evaluated and the best two refined.
+//!
+//! **Noise.** Residuals of a recording are correlated in time; with $\rho$ their pooled
+//! lag-1 autocorrelation, the effective number of independent samples is
+//! $n_\text{eff} = n(1-\rho)/(1+\rho)$. Intervals are
+//! $\hat p \pm 1.96\sqrt{\hat\sigma^2 (J^TJ)^{-1}_{jj}\,n/n_\text{eff}}$,
+//! $\hat\sigma^2 = \mathrm{RSS}/(n - p)$.
+//!
+//! **Choice.** A larger model $M_1$ beats $M_0$ when both hold:
+//! - the Bayesian information criterion with $n_\text{eff}$ of $M_1$'s residuals falls by
+//!   more than 10 (very strong evidence, Kass & Raftery 1995):
+//!   $\Delta\mathrm{BIC} = n_\text{eff}\ln(\mathrm{RSS}_1/\mathrm{RSS}_0) + (p_1-p_0)\ln n_\text{eff} < -10$;
+//! - on the held-out recordings its weighted RSS is lower by more than three standard
+//!   errors of that RSS under noise, $3\sqrt{2/n_\text{eff,val}}$ relative (and at least 0.1%).
+
+use super::device::{Params, predict};
+use super::effects::{Effect, Part, Scales};
+use super::levenberg_marquardt::{self as lm, Space};
+use super::motion::Motion;
+use rayon::prelude::*;
+
+/// Starts refined by Levenberg–Marquardt after screening.
+const REFINED_STARTS: usize = 2;
+
+/// Iterations per refinement.
+const MAX_ITERATIONS: usize = 40;
+
+/// Required fall of the BIC.
+pub const BIC_THRESHOLD: f64 = 10.0;
+
+/// Recordings split for fitting and scoring.
+pub struct Data {
+    /// Fitting recordings.
+    pub fit: Vec<Motion>,
+    /// Held-out recordings.
+    pub validation: Vec<Motion>,
+    /// Number of configurations.
+    pub n_configs: usize,
+    /// Whether the Coulomb level is a nominal parameter.
+    pub coulomb_nominal: bool,
+    /// Magnitudes for starts and scales.
+    pub scales: Scales,
+}
+
+/// A fitted model.
+#[derive(Clone)]
+pub struct Fitted {
+    /// Its effects.
+    pub effects: Vec<&'static dyn Effect>,
+    /// Fitted parameters.
+    pub params: Params,
+    /// Lower ends of the 95% intervals, same layout as `params`.
+    pub lower_95: Params,
+    /// Upper ends of the 95% intervals.
+    pub upper_95: Params,
+    /// Weighted RSS and sample count on the fitting recordings.
+    pub rss_fit: f64,
+    /// Scored samples of the fitting recordings.
+    pub n_fit: usize,
+    /// Weighted RSS on the held-out recordings.
+    pub rss_validation: f64,
+    /// Scored samples of the held-out recordings.
+    pub n_validation: usize,
+    /// Effective sample counts (fit, validation).
+    pub n_eff: [f64; 2],
+    /// Number of fitted parameters.
+    pub n_params: usize,
+}
+
+impl Fitted {
+    /// Names of its effects.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.effects.iter().map(|e| e.name()).collect()
+    }
+
+    /// NRMSE on the fitting recordings (RMS of the weighted residual).
+    pub fn nrmse_fit(&self) -> f64 {
+        (self.rss_fit / self.n_fit.max(1) as f64).sqrt()
+    }
+
+    /// NRMSE on the held-out recordings (NaN without any).
+    pub fn nrmse_validation(&self) -> f64 {
+        if self.n_validation == 0 { f64::NAN } else { (self.rss_validation / self.n_validation as f64).sqrt() }
+    }
+}
+
+/// The comparison of a larger model with a smaller one.
+#[derive(Debug, Clone, Copy)]
+pub struct Evidence {
+    /// ΔBIC (negative favours the larger model).
+    pub delta_bic: f64,
+    /// Held-out RSS of the larger over the smaller (NaN without held-out recordings).
+    pub validation_rss_ratio: f64,
+    /// Largest ratio that counts as an improvement beyond noise.
+    pub validation_threshold: f64,
+    /// Whether the larger model wins.
+    pub better: bool,
+}
+
+/// Compare `larger` with `smaller`.
+pub fn compare(larger: &Fitted, smaller: &Fitted) -> Evidence {
+    let n_eff = larger.n_eff[0].max(1.0);
+    let delta_bic = n_eff * (larger.rss_fit / smaller.rss_fit).ln() + (larger.n_params as f64 - smaller.n_params as f64) * n_eff.ln();
+    let (ratio, threshold) = if larger.n_validation == 0 {
+        (f64::NAN, f64::NAN)
+    } else {
+        let relative = (3.0 * (2.0 / larger.n_eff[1].max(1.0)).sqrt()).max(1e-3);
+        (larger.rss_validation / smaller.rss_validation, 1.0 - relative)
+    };
+    let validated = larger.n_validation == 0 || ratio < threshold;
+    Evidence { delta_bic, validation_rss_ratio: ratio, validation_threshold: threshold, better: delta_bic < -BIC_THRESHOLD && validated }
+}
+
+/// Positions of the parameters in the flat vector the optimiser sees.
+struct Layout {
+    n_configs: usize,
+    coulomb: bool,
+    effect_sizes: Vec<usize>,
+}
+
+impl Layout {
+    fn len(&self) -> usize {
+        self.n_configs + usize::from(self.coulomb) + self.effect_sizes.iter().sum::<usize>()
+    }
+
+    fn flatten(&self, p: &Params) -> Vec<f64> {
+        let mut flat = p.inertance_kg.clone();
+        if self.coulomb {
+            flat.push(p.coulomb_n);
+        }
+        for e in &p.effects {
+            flat.extend(e);
+        }
+        flat
+    }
+
+    fn unflatten(&self, flat: &[f64]) -> Params {
+        let mut at = self.n_configs;
+        let coulomb_n = if self.coulomb {
+            at += 1;
+            flat[at - 1]
+        } else {
+            0.0
+        };
+        let effects = self
+            .effect_sizes
+            .iter()
+            .map(|&n| {
+                at += n;
+                flat[at - n..at].to_vec()
+            })
+            .collect();
+        Params { inertance_kg: flat[..self.n_configs].to_vec(), coulomb_n, effects }
+    }
+}
+
+/// Weighted residuals of `motions` under a model, concatenated, with the lag-1 products
+/// needed for the autocorrelation.
+fn residuals(effects: &[&dyn Effect], params: &Params, motions: &[Motion]) -> Vec<Vec<f64>> {
+    motions
+        .par_iter()
+        .map(|m| {
+            let mut predicted = Vec::new();
+            predict(effects, params, m, &mut predicted);
+            m.scored.iter().map(|&i| (m.force_n[i] - predicted[i]) / m.force_spread_n).collect()
+        })
+        .collect()
+}
+
+/// RSS, count and effective count of per-recording residual sequences.
+fn summarise(per_recording: &[Vec<f64>], n_params: usize) -> (f64, usize, f64) {
+    let rss: f64 = per_recording.iter().flatten().map(|r| r * r).sum();
+    let n: usize = per_recording.iter().map(Vec::len).sum();
+    let lagged: f64 = per_recording.iter().map(|r| r.windows(2).map(|w| w[0] * w[1]).sum::<f64>()).sum();
+    let rho = if rss > 0.0 { (lagged / rss).clamp(0.0, 0.999) } else { 0.0 };
+    let n_eff = (n as f64 * (1.0 - rho) / (1.0 + rho)).max(n_params as f64 + 1.0);
+    (rss, n, n_eff)
+}
+
+fn finite_or_huge(values: &mut [f64]) {
+    for v in values {
+        if !v.is_finite() {
+            *v = 1e6;
+        }
+    }
+}
+
+/// Fit `effects` on top of `base` (whose parameters are the starting point for the
+/// shared ones and for effects already in it), trying each effect's starts.
+pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Option<Fitted> {
+    let layout = Layout { n_configs: data.n_configs, coulomb: data.coulomb_nominal, effect_sizes: effects.iter().map(|e| e.params().len()).collect() };
+    // Inertance stays positive: the path models divide by it, and a config whose tests
+    // cannot see it (slow friction tests) would otherwise drift to zero.
+    let mut lower: Vec<f64> = base.inertance_kg.iter().map(|b| 0.01 * b.abs().max(1e-3)).collect();
+    let mut upper = vec![1e9; data.n_configs];
+    let mut scale: Vec<f64> = base.inertance_kg.iter().map(|b| b.abs().max(data.scales.inertance_kg[0]).max(1e-3)).collect();
+    let mut log = vec![false; data.n_configs];
+    if data.coulomb_nominal {
+        lower.push(0.0);
+        upper.push(1e8);
+        scale.push(data.scales.friction_n.max(0.1 * data.scales.force_n));
+        log.push(false);
+    }
+    for e in effects {
+        lower.extend(e.params().iter().map(|p| p.lower));
+        upper.extend(e.params().iter().map(|p| p.upper));
+        scale.extend(e.scale(&data.scales));
+        log.extend(e.params().iter().map(|p| p.log));
+    }
+    // The optimiser sees ln p for logarithmic parameters (scale 1: a unit step is ×e).
+    let to_optimiser = |p: &[f64]| -> Vec<f64> { p.iter().zip(&log).map(|(v, &l)| if l { v.max(f64::MIN_POSITIVE).ln() } else { *v }).collect() };
+    let to_physical = |z: &[f64]| -> Vec<f64> { z.iter().zip(&log).map(|(v, &l)| if l { v.exp() } else { *v }).collect() };
+    let space = Space {
+        lower: to_optimiser(&lower),
+        upper: to_optimiser(&upper),
+        scale: scale.iter().zip(&log).map(|(s, &l)| if l { 1.0 } else { *s }).collect(),
+    };
+    // Starts: known effects keep their fitted values, new ones try each of their starts.
+    let mut starts = vec![Vec::new()];
+    for (k, e) in effects.iter().enumerate() {
+        let options = match base.effects.get(k) {
+            Some(p) if p.len() == e.params().len() => vec![p.clone()],
+            _ => e.starts(&data.scales),
+        };
+        starts = starts.iter().flat_map(|s| options.iter().map(move |o| [s.clone(), o.clone()].concat())).collect();
+    }
+    let f = |z: &[f64], out: &mut Vec<f64>| {
+        let params = layout.unflatten(&to_physical(z));
+        out.clear();
+        for r in residuals(effects, &params, &data.fit) {
+            out.extend(r);
+        }
+        finite_or_huge(out);
+    };
+    // Screen the starts at their values (rough landscapes — impacts, delays — defeat a
+    // local method from a poor start), then refine the best two.
+    let mut screened: Vec<(f64, Vec<f64>)> = starts
+        .into_iter()
+        .map(|s| {
+            let start = to_optimiser(&layout.flatten(&Params { inertance_kg: base.inertance_kg.clone(), coulomb_n: base.coulomb_n, effects: vec![s] }));
+            let mut r = Vec::new();
+            f(&start, &mut r);
+            (r.iter().map(|v| v * v).sum::<f64>(), start)
+        })
+        .collect();
+    screened.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best: Option<lm::Fit> = None;
+    for (_, start) in screened.into_iter().take(REFINED_STARTS) {
+        if let Some(candidate) = lm::minimize(&f, &start, &space, MAX_ITERATIONS) {
+            if best.as_ref().is_none_or(|b| candidate.rss < b.rss) {
+                best = Some(candidate);
+            }
+        }
+    }
+    let best = best?;
+    let params = layout.unflatten(&to_physical(&best.params));
+    let n_params = layout.len();
+    let fit_residuals = residuals(effects, &params, &data.fit);
+    let (rss_fit, n_fit, n_eff_fit) = summarise(&fit_residuals, n_params);
+    let validation_residuals = residuals(effects, &params, &data.validation);
+    let (rss_validation, n_validation, n_eff_validation) = summarise(&validation_residuals, 0);
+    let sigma2 = rss_fit / (n_fit as f64 - n_params as f64).max(1.0);
+    let inflation = n_fit as f64 / n_eff_fit;
+    let half: Vec<f64> = match &best.inverse_normal {
+        Some(inv) => (0..n_params).map(|j| 1.959_963_984_540_054 * (sigma2 * inv[j][j] * inflation).max(0.0).sqrt()).collect(),
+        None => vec![f64::NAN; n_params],
+    };
+    let low: Vec<f64> = best.params.iter().zip(&half).map(|(z, h)| z - h).collect();
+    let high: Vec<f64> = best.params.iter().zip(&half).map(|(z, h)| z + h).collect();
+    Some(Fitted {
+        effects: effects.to_vec(),
+        params,
+        lower_95: layout.unflatten(&to_physical(&low)),
+        upper_95: layout.unflatten(&to_physical(&high)),
+        rss_fit,
+        n_fit,
+        rss_validation,
+        n_validation,
+        n_eff: [n_eff_fit, n_eff_validation],
+        n_params,
+    })
+}
+
+/// Whether `effect` may be added to a model with `effects`: not already there, not a
+/// second path, and Coulomb friction only where the nominal lacks it.
+pub fn admissible(effect: &dyn Effect, effects: &[&dyn Effect], coulomb_nominal: bool) -> bool {
+    let present = effects.iter().any(|e| e.name() == effect.name());
+    let second_path = effect.part() == Part::Path && effects.iter().any(|e| e.part() == Part::Path);
+    let duplicate_coulomb = effect.name() == "coulomb_friction" && coulomb_nominal;
+    !(present || second_path || duplicate_coulomb)
+}
