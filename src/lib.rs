@@ -6,7 +6,10 @@
 //!
 //! - [`physics`]: the inerter device, the quarter-helicopter model (paper Eq. 6–9) and the
 //!   friction solvers (exact stick–slip, equivalent damping).
-//! - [`ident`]: bench campaigns, kinematics from noisy displacement, calibration.
+//! - [`ident`]: bench campaigns, kinematics from noisy displacement, calibration, and the
+//!   diagnosis of missing physics.
+//! - [`nastran`]: the NASTRAN bulk-data reader and writer.
+//! - [`fem`]: finite elements, assembly, constraints and the sparse modal solver.
 //! - [`study`]: job files, designs, the parallel runner.
 //! - [`store`]: the SQLite results database.
 //! - [`report`]: polars frames and exports.
@@ -18,7 +21,9 @@
 #![deny(missing_docs)]
 
 pub mod cli;
+pub mod fem;
 pub mod ident;
+pub mod nastran;
 pub mod physics;
 pub mod report;
 pub mod store;

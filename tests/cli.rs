@@ -684,13 +684,229 @@ fn r7_malformed_campaigns_fail_cleanly() {
 #[path = "synthetic.rs"]
 mod synthetic;
 
-#[test]
-#[ignore]
-fn dev_dump_synthetic() {
-    let spec = std::env::var("NREV_SYNTH").unwrap();
-    let dir = std::path::PathBuf::from(std::env::var("NREV_SYNTH_DIR").unwrap());
-    std::fs::create_dir_all(&dir).unwrap();
-    let names: Vec<&'static str> = spec.split(',').filter(|s| !s.is_empty()).map(|s| &*Box::leak(s.to_string().into_boxed_str())).collect();
-    let truth = synthetic::write(&dir, 7, &names, std::env::var("NREV_SYNTH_FULL").is_ok());
-    println!("{truth:?}");
+/// One blind case: the hidden effects, and what nrev named with its parameters.
+struct BlindCase {
+    hidden: Vec<&'static str>,
+    named: Vec<String>,
+    /// (effect, parameter, truth, estimate, interval)
+    params: Vec<(String, String, f64, f64, [f64; 2])>,
+    seconds: f64,
 }
+
+fn diagnose_blind(hidden: &[&'static str], seed: u64) -> BlindCase {
+    let dir = tempfile::tempdir().unwrap();
+    let truth = synthetic::write(dir.path(), seed, hidden, false);
+    let clock = Instant::now();
+    let out = run_in(dir.path(), &["diagnose", ".", "--json", "--max-effects", "2", "--out", "report"]);
+    let seconds = clock.elapsed().as_secs_f64();
+    let d = json(&out);
+    let effects = d["effects"].as_array().unwrap();
+    let named: Vec<String> = effects.iter().map(|e| e["name"].as_str().unwrap().to_string()).collect();
+    let mut params = Vec::new();
+    for h in &truth.hidden {
+        for (name, value) in &h.params {
+            if let Some(e) = effects.iter().find(|e| e["name"] == h.name) {
+                let ci = &e["ci95"][*name];
+                params.push((h.name.to_string(), name.to_string(), *value, e["params"][*name].as_f64().unwrap(), [ci[0].as_f64().unwrap(), ci[1].as_f64().unwrap()]));
+            }
+        }
+    }
+    BlindCase { hidden: hidden.to_vec(), named, params, seconds }
+}
+
+/// Relative tolerance on identified parameters in the blind score.
+const BLIND_TOLERANCE: f64 = 0.25;
+
+/// nrev is scored blind on synthetic campaigns with hidden effects (tests/synthetic.rs):
+/// right effects named, parameters within 25%, nothing named on clean data. The table
+/// printed here is the one in the README.
+#[test]
+fn r8_blind_score_on_synthetic_campaigns() {
+    let mut scenarios: Vec<(Vec<&'static str>, u64)> = vec![(vec![], 1), (vec![], 2)];
+    for (k, effect) in [
+        "viscous_damping",
+        "stribeck_friction",
+        "load_dependent_friction",
+        "hysteretic_damping",
+        "parasitic_stiffness",
+        "series_compliance",
+        "backlash",
+        "rig_resonance",
+        "sensor_delay",
+        "force_offset",
+        "cubic_stiffness",
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        scenarios.push((vec![effect], 10 + k as u64));
+    }
+    scenarios.push((vec!["viscous_damping", "force_offset"], 30));
+    scenarios.push((vec!["load_dependent_friction", "sensor_delay"], 31));
+    let cases: Vec<BlindCase> = scenarios.iter().map(|(hidden, seed)| diagnose_blind(hidden, *seed)).collect();
+    println!("| hidden | named | parameters: truth → estimate (95% interval) | right | time (s) |");
+    println!("|---|---|---|---|---|");
+    let (mut right, mut within, mut n_params) = (0, 0, 0);
+    for c in &cases {
+        let mut hidden: Vec<String> = c.hidden.iter().map(|s| s.to_string()).collect();
+        let mut named = c.named.clone();
+        hidden.sort();
+        named.sort();
+        let ok = hidden == named;
+        right += usize::from(ok);
+        let text: Vec<String> = c
+            .params
+            .iter()
+            .map(|(_, name, truth, estimate, ci)| {
+                n_params += 1;
+                let close = ((estimate - truth) / truth).abs() <= BLIND_TOLERANCE;
+                within += usize::from(close);
+                format!("{name} {truth:.4e} → {estimate:.4e} ({:.3e}, {:.3e}){}", ci[0], ci[1], if close { "" } else { " ✗" })
+            })
+            .collect();
+        println!(
+            "| {} | {} | {} | {} | {:.0} |",
+            if c.hidden.is_empty() { "none".into() } else { c.hidden.join(" + ") },
+            if c.named.is_empty() { "none".into() } else { c.named.join(" + ") },
+            text.join("; "),
+            if ok { "yes" } else { "no" },
+            c.seconds
+        );
+    }
+    println!("right effects named: {right} of {}; parameters within {:.0}%: {within} of {n_params}", cases.len(), 100.0 * BLIND_TOLERANCE);
+    // No false positive on clean data, ever.
+    for c in cases.iter().filter(|c| c.hidden.is_empty()) {
+        assert!(c.named.is_empty(), "named {:?} on clean data", c.named);
+    }
+    assert!(right * 4 >= cases.len() * 3, "only {right} of {} named right", cases.len());
+    assert!(within * 4 >= n_params * 3, "only {within} of {n_params} parameters within tolerance");
+}
+
+// ---------------------------------------------------------------- issue 5: NASTRAN and modes
+
+#[path = "nastran_deckgen.rs"]
+mod nastran_deckgen;
+#[path = "nastran_properties.rs"]
+mod nastran_properties;
+#[path = "nastran_dump.rs"]
+mod nastran_dump;
+
+/// nrev's reader against pyNastran 1.4.1 (its own venv: it needs numpy < 2) on generated
+/// decks in every format and on the validation decks: every value to 1e-9
+/// (tests/pynastran/). `.ci/run` installs pyNastran and sets `NREV_PYNASTRAN_PYTHON`;
+/// without it the test prints SKIPPED.
+#[test]
+fn r5_reader_agrees_with_pynastran() {
+    let Ok(python) = std::env::var("NREV_PYNASTRAN_PYTHON") else {
+        println!("SKIPPED: NREV_PYNASTRAN_PYTHON is not set");
+        return;
+    };
+    let here = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let dir = tempfile::tempdir().unwrap();
+    let mut decks: Vec<PathBuf> = Vec::new();
+    for seed in 1..=4u64 {
+        for (name, style) in [("mixed", nastran_deckgen::Style::Mixed), ("small", nastran_deckgen::Style::Small), ("large", nastran_deckgen::Style::Large), ("free", nastran_deckgen::Style::Free)] {
+            let mut rng = nastran_deckgen::Rng(seed);
+            let cards = nastran_deckgen::gen_deck(&mut rng, &nastran_deckgen::Sizes { grids: 40, elements: 80, coords: true });
+            let path = dir.path().join(format!("s{seed}_{name}.bdf"));
+            std::fs::write(&path, nastran_deckgen::render_deck(&mut rng, &cards, style)).unwrap();
+            decks.push(path);
+        }
+    }
+    for entry in std::fs::read_dir(here.join("decks")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "bdf") {
+            decks.push(path);
+        }
+    }
+    for deck in &decks {
+        let ours = dir.path().join("ours.json");
+        std::fs::write(&ours, nastran_dump::dump(deck).unwrap()).unwrap();
+        let theirs = Command::new(&python).arg(here.join("pynastran/check.py")).arg(deck).output().unwrap();
+        assert!(theirs.status.success(), "pyNastran failed on {}: {}", deck.display(), stderr(&theirs));
+        let theirs_path = dir.path().join("theirs.json");
+        std::fs::write(&theirs_path, &theirs.stdout).unwrap();
+        let compared = Command::new(&python).arg(here.join("pynastran/compare.py")).arg(&ours).arg(&theirs_path).arg(deck).output().unwrap();
+        assert!(compared.status.success(), "{}", stdout(&compared));
+        print!("{}", stdout(&compared));
+    }
+}
+
+fn modes_json(dir: &Path, args: &[&str]) -> Value {
+    let mut all = vec!["fem", "modes"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    json(&run_in(dir, &all))
+}
+
+/// The example airframe: frequencies ascending with six rigid-body modes, its first elastic
+/// modes against MYSTRAN's on the same deck, the cache, and a punch round trip.
+#[test]
+fn r5_example_airframe_modes_cache_and_punch() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_in(dir.path(), &["fem", "example-airframe", "small.bdf", "--nodes", "2000"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let first = modes_json(dir.path(), &["small.bdf"]);
+    assert_eq!(first["source"], "solved");
+    let f: Vec<f64> = first["frequencies_hz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "ascending");
+    assert!(f[..6].iter().all(|v| *v < 0.05), "six rigid-body modes: {:?}", &f[..6]);
+    assert!(f[6] > 0.5 && *f.last().unwrap() < 50.0);
+    // MYSTRAN (tests/decks/mystran_reference.json) on the same 2,000-node deck.
+    let reference: Value = serde_json::from_str(include_str!("decks/mystran_reference.json")).unwrap();
+    let small = reference.as_array().unwrap().iter().find(|r| r["deck"].as_str().unwrap().contains("example_airframe_small")).unwrap();
+    let mystran: Vec<f64> = small["frequencies_hz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).filter(|f| *f > 0.5).collect();
+    for (ours, theirs) in f[6..11].iter().zip(&mystran) {
+        assert!((ours - theirs).abs() < 0.02 * theirs, "{ours} Hz vs MYSTRAN {theirs} Hz");
+    }
+    let (dofs, grids) = (first["dof_count"].as_u64().unwrap(), first["n_grids"].as_u64().unwrap());
+    assert!(dofs > 5 * grids && dofs <= 6 * grids, "{dofs} DOF for {grids} grids");
+    let again = modes_json(dir.path(), &["small.bdf", "--punch", "small.pch"]);
+    assert_eq!(again["source"], "cache");
+    let g: Vec<f64> = again["frequencies_hz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(f.len(), g.len());
+    let imported = modes_json(dir.path(), &["small.bdf", "--from-punch", "small.pch"]);
+    assert_eq!(imported["source"], "punch");
+    for (a, b) in imported["frequencies_hz"].as_array().unwrap().iter().zip(&f) {
+        assert!((a.as_f64().unwrap() - b).abs() <= 1e-5 * b.max(1.0));
+    }
+}
+
+/// The validation decks against MYSTRAN's frequencies (lumped mass on both sides) and
+/// the analytic values where they exist.
+#[test]
+fn r5_validation_decks_agree_with_mystran() {
+    let reference: Value = serde_json::from_str(include_str!("decks/mystran_reference.json")).unwrap();
+    let decks = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/decks");
+    let dir = tempfile::tempdir().unwrap();
+    for r in reference.as_array().unwrap() {
+        let name = Path::new(r["deck"].as_str().unwrap()).file_name().unwrap().to_str().unwrap().to_string();
+        if name.starts_with("example_airframe") {
+            continue;
+        }
+        let mystran: Vec<f64> = r["frequencies_hz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).filter(|f| *f > 0.5).collect();
+        let max = mystran.last().unwrap() * 1.01;
+        let ours = modes_json(dir.path(), &[decks.join(&name).to_str().unwrap(), "--max-hz", &format!("{max}"), "--no-cache"]);
+        let f: Vec<f64> = ours["frequencies_hz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).filter(|f| *f > 0.5).collect();
+        // MYSTRAN's bars carry no rotary inertia and its plates are MIN4/MIN3: 3% on the mixed
+        // deck's coarse panel, 2% elsewhere.
+        let tolerance = if name.contains("mixed") { 0.03 } else { 0.02 };
+        for (k, (a, b)) in f.iter().zip(&mystran).enumerate() {
+            assert!((a - b).abs() <= tolerance * b, "{name} mode {k}: {a} Hz vs MYSTRAN {b} Hz");
+        }
+    }
+}
+
+#[test]
+fn r5_bad_decks_name_file_line_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.bdf"), "BEGIN BULK\nGRID    1               0.0     0.0     0.0\nGRID    x1              1.0     0.0     0.0\nENDDATA\n").unwrap();
+    let out = run_in(dir.path(), &["fem", "modes", "bad.bdf"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let message = stderr(&out);
+    assert!(message.contains("bad.bdf:3") && message.contains("GRID"), "{message}");
+    let out = run_in(dir.path(), &["fem", "modes", "missing.bdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("missing.bdf"));
+}
+

@@ -6,6 +6,7 @@
 mod bench;
 mod diagnose;
 mod export;
+mod fem;
 mod merge;
 mod quarter;
 mod query;
@@ -55,6 +56,9 @@ enum Command {
     /// Locate where recordings and the nominal model differ, name the missing physics,
     /// fit it and show the fit improve.
     Diagnose(diagnose::DiagnoseArgs),
+    /// NASTRAN decks: modes (shift-invert Lanczos, punch import/export) and the example airframe.
+    #[command(subcommand)]
+    Fem(fem::FemCommand),
 }
 
 /// The `--db` default.
@@ -148,6 +152,7 @@ pub fn main() -> ExitCode {
         Command::Slurm(command) => slurm::run(&command),
         Command::Bench(command) => bench::run(&command),
         Command::Diagnose(args) => diagnose::run(&args),
+        Command::Fem(command) => fem::run(&command),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -24,9 +24,10 @@
 //! (by default `time_s,displacement_m,force_n`); other columns are ignored. Time must
 //! increase strictly; NaN or unparsable cells are errors naming file and row; gaps
 //! (a step over 1.5× the median) and clipped channels (over 1% of samples at the extreme
-//! value) are warnings. `[columns] exclude = "pulse_index"` names an optional column whose
-//! nonzero rows are kept for the kinematics but left out of every fit and score (e.g.
-//! external disturbances the force model does not include).
+//! value) are warnings. `[columns] exclude = "pulse_index"` names a column whose nonzero
+//! rows are kept for the kinematics but left out of every fit and score (e.g. external
+//! disturbances the force model does not include); files without that column exclude
+//! nothing.
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -226,7 +227,8 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> a
         })
     };
     let (it, ix, iff) = (find(&columns.time)?, find(&columns.displacement)?, find(&columns.force)?);
-    let iexclude = columns.exclude.as_deref().map(find).transpose()?;
+    // The exclusion column is optional per file (an undisturbed run need not carry it).
+    let iexclude = columns.exclude.as_deref().and_then(|name| names.iter().position(|n| *n == name));
     let (mut t, mut x, mut f, mut excluded) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (number, line) in lines {
         let row = number + 1;

@@ -69,6 +69,14 @@ pub fn friction_step(mass_kg: f64, velocity_mps: f64, force_n: f64, friction_n: 
 
 /// Predict the recorded force of `motion` with `effects` and `params` into `out`.
 pub fn predict(effects: &[&dyn Effect], params: &Params, motion: &Motion, out: &mut Vec<f64>) {
+    let delay_s: f64 = effects.iter().zip(&params.effects).map(|(e, p)| e.delay_s(p)).sum();
+    let delayed;
+    let motion = if delay_s > 0.0 {
+        delayed = motion.delayed(delay_s);
+        &delayed
+    } else {
+        motion
+    };
     out.clear();
     out.resize(motion.len(), 0.0);
     let law = Law {

@@ -80,8 +80,8 @@ pub struct EffectEvidence {
     pub delta_bic: f64,
     /// Held-out weighted RSS with it over without it.
     pub validation_rss_ratio: f64,
-    /// Largest ratio that counted as beyond noise.
-    pub validation_threshold: f64,
+    /// Paired held-out improvement in standard errors (below −3 counts).
+    pub validation_z: f64,
     /// NRMSE on the fitting recordings before and after adding it.
     pub nrmse_before: f64,
     /// After.
@@ -244,12 +244,31 @@ fn summarise_model(campaign: &Campaign, f: &Fitted, coulomb: bool) -> ModelSumma
     }
 }
 
+/// The winner of a step: the lowest BIC among the candidates that beat the current model,
+/// unless a simpler one (fewer parameters; or, within 2 of its BIC, earlier in the
+/// library) fits as well: the winner must beat it too to stay.
+fn parsimonious(tried: &[(Fitted, Evidence)]) -> Option<&(Fitted, Evidence)> {
+    let accepted: Vec<&(Fitted, Evidence)> = tried.iter().filter(|(_, e)| e.better).collect();
+    let mut best = *accepted.iter().min_by(|a, b| a.1.delta_bic.total_cmp(&b.1.delta_bic))?;
+    let library_index = |f: &Fitted| f.effects.last().and_then(|e| LIBRARY.iter().position(|l| l.name() == e.name())).unwrap_or(usize::MAX);
+    let mut simpler: Vec<&(Fitted, Evidence)> = accepted.clone();
+    simpler.sort_by_key(|(f, _)| (f.n_params, library_index(f)));
+    for s in simpler {
+        let fewer = s.0.n_params < best.0.n_params;
+        let tie = (s.1.delta_bic - best.1.delta_bic).abs() < 2.0 && library_index(&s.0) < library_index(&best.0);
+        if (fewer || tie) && !compare(&best.0, &s.0).better {
+            best = s;
+        }
+    }
+    Some(best)
+}
+
 fn evidence_of(step: usize, e: &Evidence, nrmse_before: f64, nrmse_after: f64, indistinguishable_from: Vec<&'static str>) -> EffectEvidence {
     EffectEvidence {
         step,
         delta_bic: e.delta_bic,
         validation_rss_ratio: e.validation_rss_ratio,
-        validation_threshold: e.validation_threshold,
+        validation_z: e.validation_z,
         nrmse_before,
         nrmse_after,
         indistinguishable_from,
@@ -334,7 +353,7 @@ pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagno
                 tried.push((f, evidence));
             }
         }
-        let Some(best) = tried.iter().filter(|(_, e)| e.better).min_by(|a, b| a.1.delta_bic.total_cmp(&b.1.delta_bic)) else {
+        let Some(best) = parsimonious(&tried) else {
             break;
         };
         let aliases: Vec<&'static str> = tried
@@ -409,28 +428,4 @@ pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagno
         candidates,
     };
     Ok((diagnosis, Details { motions: all, roles: roles_ordered, nominal_force, augmented_force, configs }))
-}
-#[cfg(test)]
-mod dev {
-    #[test]
-    #[ignore]
-    fn dev_eval_truth() {
-        use super::*;
-        let c = crate::ident::campaign::load(std::path::Path::new(&std::env::var("DEV_DIR").unwrap())).unwrap();
-        let name = std::env::var("DEV_EFFECT").unwrap();
-        let p: Vec<f64> = std::env::var("DEV_P").unwrap().split(',').map(|v| v.parse().unwrap()).collect();
-        let b: Vec<f64> = std::env::var("DEV_B").unwrap().split(',').map(|v| v.parse().unwrap()).collect();
-        let f: f64 = std::env::var("DEV_F").unwrap().parse().unwrap();
-        let e = crate::ident::effects::by_name(&name).unwrap();
-        let configs: Vec<String> = c.configs.iter().map(|c| c.name.clone()).collect();
-        for r in &c.recordings {
-            let k = kinematics(&r.time_s, &r.displacement_m);
-            let m = Motion::new(r, configs.iter().position(|x| *x == r.config).unwrap(), &k);
-            let mut out = Vec::new();
-            predict(&[e], &Params { inertance_kg: b.clone(), coulomb_n: f, effects: vec![p.clone()] }, &m, &mut out);
-            let mut out0 = Vec::new();
-            predict(&[], &Params { inertance_kg: b.clone(), coulomb_n: f, effects: vec![] }, &m, &mut out0);
-            println!("{} nrmse effect {:.4} nominal {:.4}", r.file, nrmse_of(&m, &out), nrmse_of(&m, &out0));
-        }
-    }
 }

@@ -97,6 +97,20 @@ impl Motion {
         (x, v)
     }
 
+    /// The motion as it was `delay_s` earlier at each sample (the first sample's state
+    /// before the record starts); force and scoring unchanged.
+    pub fn delayed(&self, delay_s: f64) -> Motion {
+        let mut shifted = self.clone();
+        let shift = delay_s / self.dt_s;
+        for i in 0..self.len() {
+            let back = i as f64 - shift;
+            let (k, theta) = if back <= 0.0 { (0, 0.0) } else { (back.floor() as usize, back - back.floor()) };
+            let (x, v) = self.terminal_at(k, theta);
+            (shifted.displacement_m[i], shifted.velocity_mps[i], shifted.accel_mps2[i]) = (x, v, self.accel_at(k, theta));
+        }
+        shifted
+    }
+
     /// Terminal acceleration at fraction `theta` of the interval from sample `i` (linear).
     pub fn accel_at(&self, i: usize, theta: f64) -> f64 {
         let j = (i + 1).min(self.len() - 1);
@@ -104,11 +118,12 @@ impl Motion {
     }
 
     /// Sub-steps per sample interval that resolve a mode of `omega_rad_s` with explicit
-    /// (symplectic) steps, ω·h ≤ 0.3, at least 4; `None` beyond 64, where the mode is
-    /// far above anything the samples can show.
+    /// (symplectic) steps, ω·h ≤ 0.1, at least 8 (friction reversals are located to a
+    /// sub-step, and their timing sets the phase of the ringing they excite); `None`
+    /// beyond 64, where the mode is far above anything the samples can show.
     pub fn substeps(&self, omega_rad_s: f64) -> Option<usize> {
-        let n = (omega_rad_s * self.dt_s / 0.3).ceil();
-        (n <= 64.0).then(|| (n as usize).max(4))
+        let n = (omega_rad_s * self.dt_s / 0.1).ceil();
+        (n <= 64.0).then(|| (n as usize).max(8))
     }
 }
 

@@ -18,8 +18,10 @@
 //! - the Bayesian information criterion with $n_\text{eff}$ of $M_1$'s residuals falls by
 //!   more than 10 (very strong evidence, Kass & Raftery 1995):
 //!   $\Delta\mathrm{BIC} = n_\text{eff}\ln(\mathrm{RSS}_1/\mathrm{RSS}_0) + (p_1-p_0)\ln n_\text{eff} < -10$;
-//! - on the held-out recordings its weighted RSS is lower by more than three standard
-//!   errors of that RSS under noise, $3\sqrt{2/n_\text{eff,val}}$ relative (and at least 0.1%).
+//! - on the held-out recordings its squared errors are lower: the mean of the paired
+//!   differences $d_i = e_{1,i}^2 - e_{0,i}^2$ is below zero by more than three standard
+//!   errors, $\bar d < -3\,s_d/\sqrt{n_\text{eff}(d)}$, with $n_\text{eff}(d)$ from the lag-1
+//!   autocorrelation of $d$ (pairing removes the noise both models share).
 
 use super::device::{Params, predict};
 use super::effects::{Effect, Part, Scales};
@@ -71,6 +73,8 @@ pub struct Fitted {
     pub n_validation: usize,
     /// Effective sample counts (fit, validation).
     pub n_eff: [f64; 2],
+    /// Weighted residuals of each held-out recording.
+    pub validation_residuals: Vec<Vec<f64>>,
     /// Number of fitted parameters.
     pub n_params: usize,
 }
@@ -99,8 +103,9 @@ pub struct Evidence {
     pub delta_bic: f64,
     /// Held-out RSS of the larger over the smaller (NaN without held-out recordings).
     pub validation_rss_ratio: f64,
-    /// Largest ratio that counts as an improvement beyond noise.
-    pub validation_threshold: f64,
+    /// Mean paired difference of held-out squared errors over its standard error
+    /// (below −3 counts as an improvement beyond noise).
+    pub validation_z: f64,
     /// Whether the larger model wins.
     pub better: bool,
 }
@@ -109,14 +114,27 @@ pub struct Evidence {
 pub fn compare(larger: &Fitted, smaller: &Fitted) -> Evidence {
     let n_eff = larger.n_eff[0].max(1.0);
     let delta_bic = n_eff * (larger.rss_fit / smaller.rss_fit).ln() + (larger.n_params as f64 - smaller.n_params as f64) * n_eff.ln();
-    let (ratio, threshold) = if larger.n_validation == 0 {
-        (f64::NAN, f64::NAN)
-    } else {
-        let relative = (3.0 * (2.0 / larger.n_eff[1].max(1.0)).sqrt()).max(1e-3);
-        (larger.rss_validation / smaller.rss_validation, 1.0 - relative)
-    };
-    let validated = larger.n_validation == 0 || ratio < threshold;
-    Evidence { delta_bic, validation_rss_ratio: ratio, validation_threshold: threshold, better: delta_bic < -BIC_THRESHOLD && validated }
+    if larger.n_validation == 0 {
+        return Evidence { delta_bic, validation_rss_ratio: f64::NAN, validation_z: f64::NAN, better: delta_bic < -BIC_THRESHOLD };
+    }
+    let differences: Vec<Vec<f64>> = larger
+        .validation_residuals
+        .iter()
+        .zip(&smaller.validation_residuals)
+        .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x * x - y * y).collect())
+        .collect();
+    let n: usize = differences.iter().map(Vec::len).sum();
+    let mean = differences.iter().flatten().sum::<f64>() / n.max(1) as f64;
+    let centred: Vec<Vec<f64>> = differences.iter().map(|d| d.iter().map(|v| v - mean).collect()).collect();
+    let (variance_sum, _, n_eff) = summarise(&centred, 0);
+    let standard_error = (variance_sum / n.max(1) as f64).sqrt() / n_eff.sqrt();
+    let z = if standard_error > 0.0 { mean / standard_error } else if mean < 0.0 { f64::NEG_INFINITY } else { 0.0 };
+    Evidence {
+        delta_bic,
+        validation_rss_ratio: larger.rss_validation / smaller.rss_validation,
+        validation_z: z,
+        better: delta_bic < -BIC_THRESHOLD && z < -3.0,
+    }
 }
 
 /// Positions of the parameters in the flat vector the optimiser sees.
@@ -285,6 +303,7 @@ pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Optio
         rss_validation,
         n_validation,
         n_eff: [n_eff_fit, n_eff_validation],
+        validation_residuals,
         n_params,
     })
 }

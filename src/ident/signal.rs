@@ -10,8 +10,10 @@
 //!   displacement (0.2 µm in the paper's rig) would otherwise be amplified by $1/\Delta t^2$.
 //!   The amplitude is that of the first harmonic.
 //! - **Other records** (random, swept, multi-sine): a cubic Savitzky–Golay filter,
-//!   window about 1/8 of the period at the band edge (the frequency below which 99.5% of
-//!   the displacement variance lies), at least 7 samples. At the edges, the
+//!   window about 1/8 of the period at the band edge of the *velocity* (the frequency
+//!   below which 99.9% of the velocity variance lies: a drive's acceleration phases live
+//!   well above the displacement's band; on the EMPS recordings the displacement's edge
+//!   gave a window 13× too wide and an inertia 40% too high), at least 7 samples. At the edges, the
 //!   cubic fitted to the first (last) full window is differentiated at each edge sample.
 //!   The amplitude is half the 1–99% percentile range.
 
@@ -87,7 +89,7 @@ fn peak_frequency(power: &[f64], bin_hz: f64) -> f64 {
     (k as f64 + shift.clamp(-0.5, 0.5)) * bin_hz
 }
 
-/// Frequency (Hz) below which `fraction` of the displacement variance lies.
+/// Frequency (Hz) below which `fraction` of the variance of a spectrum lies.
 fn band_edge(power: &[f64], bin_hz: f64, fraction: f64) -> f64 {
     let total: f64 = power[1..].iter().sum();
     let mut sum = 0.0;
@@ -118,7 +120,8 @@ pub fn kinematics(time_s: &[f64], x: &[f64]) -> Kinematics {
     }
     // The window follows the fastest content that matters, not the dominant tone: a
     // cubic over 1/8 of the period of the band edge keeps its acceleration within ~1%.
-    let fastest = band_edge(&power, bin, 0.995).max(frequency_hz);
+    let velocity_power: Vec<f64> = power.iter().enumerate().map(|(k, p)| p * (k as f64 * bin).powi(2)).collect();
+    let fastest = band_edge(&velocity_power, bin, 0.999).max(frequency_hz);
     let half = ((1.0 / (fastest * dt) / 16.0).round() as usize).max(3);
     let (displacement_m, velocity_mps, accel_mps2) = savitzky_golay(x, dt, half);
     let sorted = rank::sorted(x);

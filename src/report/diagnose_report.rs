@@ -237,9 +237,8 @@ pub fn device_toml(campaign: &Campaign, d: &Diagnosis) -> String {
     if let Some((f, ci)) = friction {
         let _ = writeln!(out, "friction_n = {{ distribution = \"normal\", mean = {f}, std = {} }}", ((ci[1] - ci[0]) / (2.0 * 1.959_963_984_540_054)).max(f64::MIN_POSITIVE));
     }
-    if let Some(e) = d.effects.iter().find(|e| e.name == "viscous_damping") {
-        let (c, ci) = (e.params["c_ns_per_m"], e.ci95["c_ns_per_m"]);
-        let _ = writeln!(out, "damping_ns_per_m = {{ distribution = \"normal\", mean = {c}, std = {} }}", ((ci[1] - ci[0]) / (2.0 * 1.959_963_984_540_054)).max(f64::MIN_POSITIVE));
+    for e in d.effects.iter().filter(|e| e.name != "coulomb_friction") {
+        let _ = writeln!(out, "# {} is not an input of the quarter model: see [device.{}] above.", e.name, e.name);
     }
     out
 }

@@ -63,6 +63,9 @@ pub struct Figure {
     pub categories: Vec<String>,
 }
 
+/// Bar charts with more categories than this write their names vertically.
+const MAX_HORIZONTAL_CATEGORIES: usize = 6;
+
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -134,7 +137,10 @@ impl Figure {
         root.fill(&WHITE)?;
         let ((x0, x1), (y0, y1)) = self.ranges();
         let mut builder = ChartBuilder::on(&root);
-        builder.caption(&self.title, ("sans-serif", 26)).margin(20).x_label_area_size(60).y_label_area_size(90);
+        // Many categories get their names written vertically, in a taller label area.
+        let vertical_categories = self.categories.len() > MAX_HORIZONTAL_CATEGORIES;
+        let label_area = if vertical_categories { 50 + 8 * self.categories.iter().map(|c| c.chars().count()).max().unwrap_or(0) as u32 } else { 60 };
+        builder.caption(&self.title, ("sans-serif", 26)).margin(20).x_label_area_size(label_area).y_label_area_size(90);
         match (self.x_log, self.y_log) {
             (false, false) => self.draw_on(builder.build_cartesian_2d(x0..x1, y0..y1)?),
             (true, false) => self.draw_on(builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?),
@@ -152,7 +158,11 @@ impl Figure {
         X: Ranged<ValueType = f64> + ValueFormatter<f64>,
         Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
     {
-        let categories = self.categories.clone();
+        // Vertical names are centred on their tick by plotters: a blank prefix as long as the
+        // name (figure spaces, about a letter wide) makes each hang down from its tick.
+        let vertical = self.categories.len() > MAX_HORIZONTAL_CATEGORIES;
+        let categories: Vec<String> =
+            self.categories.iter().map(|c| if vertical { format!("{}{c}", "\u{2007}".repeat(c.chars().count())) } else { c.clone() }).collect();
         let category_label = move |x: &f64| {
             let k = x.round();
             if (x - k).abs() < 1e-6 && k >= 0.0 { categories.get(k as usize).cloned().unwrap_or_default() } else { String::new() }
@@ -170,6 +180,9 @@ impl Figure {
             mesh.x_label_formatter(if self.x_log { &decade } else { &number });
         } else {
             mesh.x_labels(self.categories.len() * 4 + 1).x_label_formatter(&category_label).disable_x_mesh();
+            if self.categories.len() > MAX_HORIZONTAL_CATEGORIES {
+                mesh.x_label_style(("sans-serif", 16).into_font().transform(FontTransform::Rotate90));
+            }
         }
         mesh.draw()?;
         let (x_range, y_range) = (chart.x_range(), chart.y_range());

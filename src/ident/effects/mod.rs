@@ -122,6 +122,10 @@ pub trait Effect: Sync {
     fn transmit(&self, _p: &[f64], _motion: &Motion, _law: &Law, _force_n: &mut [f64]) {}
     /// Sensor effects: turn the transmitted force into the recorded one, in place.
     fn sense(&self, _p: &[f64], _motion: &Motion, _force_n: &mut [f64]) {}
+    /// Sensor effects: how long the force channel lags the displacement channel (s).
+    fn delay_s(&self, _p: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 /// Every candidate, in the order reports list them.

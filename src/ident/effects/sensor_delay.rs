@@ -1,12 +1,13 @@
 //! `sensor_delay`: the force channel lags the displacement channel (filters, separate
 //! acquisition cards).
 //!
-//! $$ F_\text{recorded}(t) = F(t - \tau) $$ with `delay_s` = $\tau$ (s), by linear
-//! interpolation between samples. On a sinusoid it turns part of the inertial force
-//! $b\ddot x$ into an apparent damping $b\omega^2\tau$, growing with $\omega^2$, and it shifts
-//! the friction jumps after the velocity reversals.
+//! $$ F_\text{recorded}(t) = F(t - \tau) $$ with `delay_s` = $\tau$ (s): the model is
+//! evaluated on the motion as it was $\tau$ earlier (interpolated between samples,
+//! [`crate::ident::motion::Motion::delayed`]), so friction jumps land where the delayed
+//! velocity reverses. On a sinusoid it turns part of the inertial force $b\ddot x$ into an
+//! apparent damping $b\omega^2\tau$, growing with $\omega^2$, and it shifts the friction
+//! jumps after the velocity reversals.
 
-use super::super::motion::Motion;
 use super::{Effect, Param, Part, Scales, log_spaced};
 
 /// See the module docs.
@@ -33,19 +34,7 @@ impl Effect for SensorDelay {
     fn scale(&self, s: &Scales) -> Vec<f64> {
         vec![1.0 / s.sample_hz]
     }
-    fn sense(&self, p: &[f64], motion: &Motion, force_n: &mut [f64]) {
-        let shift = p[0] / motion.dt_s;
-        if shift <= 0.0 {
-            return;
-        }
-        let source = force_n.to_vec();
-        let whole = shift.floor() as usize;
-        let fraction = shift - whole as f64;
-        for (i, f) in force_n.iter_mut().enumerate() {
-            // Value at sample i − shift; the record's first value stands in before it starts.
-            let at = |k: isize| source[k.clamp(0, source.len() as isize - 1) as usize];
-            let k = i as isize - whole as isize;
-            *f = (1.0 - fraction) * at(k) + fraction * at(k - 1);
-        }
+    fn delay_s(&self, p: &[f64]) -> f64 {
+        p[0]
     }
 }

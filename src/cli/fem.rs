@@ -1,0 +1,200 @@
+//! `nrev fem ...`: modes of a NASTRAN deck, and the example airframe deck.
+
+use super::Failure;
+use super::table;
+use crate::fem::eigen::ModeRequest;
+use crate::fem::modal_file::{cache_path, cached_modes, from_punch, to_punch};
+use crate::fem::{MassChoice, ModalResult, Params, assemble, mode_request, resolve};
+use crate::report::study_report::cell;
+use clap::{Args, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// `nrev fem ...`
+#[derive(Debug, Subcommand)]
+pub enum FemCommand {
+    /// Natural frequencies and modal effective masses of a deck (shift-invert Lanczos).
+    Modes(ModesArgs),
+    /// Write the example medium-helicopter airframe deck.
+    ExampleAirframe(ExampleArgs),
+}
+
+/// Mass matrix choice on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Mass {
+    /// As the deck says (PARAM,COUPMASS), lumped by default.
+    Deck,
+    /// Lumped.
+    Lumped,
+    /// Consistent.
+    Consistent,
+}
+
+/// Arguments of `nrev fem modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// NASTRAN bulk-data deck.
+    deck: PathBuf,
+    /// Every mode up to this frequency (Hz) [default: the deck's METHOD/EIGRL, else 50].
+    #[arg(long)]
+    max_hz: Option<f64>,
+    /// Print the modes as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Mass matrix.
+    #[arg(long, value_enum, default_value_t = Mass::Deck)]
+    mass: Mass,
+    /// Write the modes as a NASTRAN punch file.
+    #[arg(long, value_name = "OUT.pch")]
+    punch: Option<PathBuf>,
+    /// Read the modes from a NASTRAN SOL 103 punch file instead of solving.
+    #[arg(long, value_name = "IN.pch", conflicts_with = "max_hz")]
+    from_punch: Option<PathBuf>,
+    /// Folder of the modes cache (files keyed by the deck's content hash).
+    #[arg(long, default_value = ".nrev-cache")]
+    cache_dir: PathBuf,
+    /// Solve even if cached modes exist (and do not write the cache).
+    #[arg(long)]
+    no_cache: bool,
+}
+
+/// Arguments of `nrev fem example-airframe`.
+#[derive(Debug, Args)]
+pub struct ExampleArgs {
+    /// Output deck.
+    out: PathBuf,
+    /// Target number of grid points (the mesh density scales to it).
+    #[arg(long, default_value_t = crate::fem::example_airframe::DEFAULT_N_NODES as u32, value_parser = clap::value_parser!(u32).range(500..=2_000_000))]
+    nodes: u32,
+}
+
+/// Run `nrev fem ...`.
+pub fn run(command: &FemCommand) -> Result<(), Failure> {
+    match command {
+        FemCommand::Modes(args) => modes(args),
+        FemCommand::ExampleAirframe(args) => example(args),
+    }
+}
+
+fn example(args: &ExampleArgs) -> Result<(), Failure> {
+    let file = std::fs::File::create(&args.out).map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.out.display())))?;
+    let mut writer = std::io::BufWriter::new(file);
+    let summary = crate::fem::example_airframe::write_example_airframe(args.nodes as usize, &mut writer).map_err(|e| Failure::runtime(anyhow::anyhow!("{}: {e}", args.out.display())))?;
+    std::io::Write::flush(&mut writer).map_err(|e| Failure::runtime(anyhow::anyhow!("{}: {e}", args.out.display())))?;
+    println!(
+        "{}: {} grids, {} CQUAD4, {} CTRIA3, {} CBAR, {} CROD, {} CONM2, total mass {:.1} kg",
+        args.out.display(),
+        summary.n_nodes,
+        summary.elements.cquad4,
+        summary.elements.ctria3,
+        summary.elements.cbar,
+        summary.elements.crod,
+        summary.elements.conm2,
+        summary.total_mass_kg
+    );
+    println!(
+        "hub grid {}, pilot seat grid {}, co-pilot seat grid {}, strut elements {:?}",
+        summary.hub_grid_id,
+        summary.pilot_seat_grid_id,
+        summary.copilot_seat_grid_id,
+        summary.struts.iter().map(|s| s.element_id).collect::<Vec<_>>()
+    );
+    Ok(())
+}
+
+fn modes(args: &ModesArgs) -> Result<(), Failure> {
+    let clock = Instant::now();
+    let deck = crate::nastran::read_deck(&args.deck).map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?;
+    deck.check_structural().map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?;
+    for line in deck.unsupported_summary() {
+        eprintln!("note: {line}");
+    }
+    let read_s = clock.elapsed().as_secs_f64();
+    let params = match args.mass {
+        Mass::Deck => Params::default(),
+        Mass::Lumped => Params::default().with_mass(MassChoice::Lumped),
+        Mass::Consistent => Params::default().with_mass(MassChoice::Consistent),
+    };
+    let model = resolve(&deck, &params).map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?;
+    let system = assemble(&model).map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?;
+    let request = match args.max_hz {
+        Some(f) if f.is_finite() && f > 0.0 => ModeRequest { f_max_hz: Some(f), ..ModeRequest::default() },
+        Some(f) => return Err(Failure::input(anyhow::anyhow!("--max-hz {f}: must be a positive frequency"))),
+        None => mode_request(&deck, 50.0).map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?,
+    };
+    let (result, source) = if let Some(pch) = &args.from_punch {
+        let text = std::fs::read_to_string(pch).map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", pch.display())))?;
+        (from_punch(&model, &system, &text, &pch.display().to_string()).map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?, "punch")
+    } else if args.no_cache {
+        let r = crate::fem::modes_of(&model, &system, &request, &Default::default(), model.reference_point_m).map_err(|e| Failure::runtime(anyhow::anyhow!("{e}")))?;
+        (r, "solved")
+    } else {
+        let file = cache_path(&args.cache_dir, deck.content_hash, &model, &request);
+        let (r, cached) = cached_modes(&model, &system, &request, &file).map_err(|e| Failure::runtime(anyhow::anyhow!("{e}")))?;
+        (r, if cached { "cache" } else { "solved" })
+    };
+    if let Some(out) = &args.punch {
+        let text = to_punch(&result, &format!("nrev modes of {}", args.deck.display())).map_err(|e| Failure::runtime(anyhow::anyhow!("{e}")))?;
+        std::fs::write(out, text).map_err(|e| Failure::runtime(anyhow::anyhow!("{}: {e}", out.display())))?;
+    }
+    let seconds = clock.elapsed().as_secs_f64();
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json(&result, &deck, source, read_s, seconds)).map_err(Failure::runtime)?);
+    } else {
+        print_table(&result, source, seconds);
+    }
+    if let Some(d) = &result.diagnostics {
+        if let crate::fem::eigen::Termination::SturmMismatch { expected, found } = d.termination {
+            return Err(Failure::runtime(anyhow::anyhow!("Sturm check: {expected} modes lie in the band, {found} were found")));
+        }
+    }
+    Ok(())
+}
+
+const DIRECTIONS: [&str; 6] = ["T1", "T2", "T3", "R1", "R2", "R3"];
+
+fn json(r: &ModalResult, deck: &crate::nastran::Deck, source: &str, read_s: f64, seconds: f64) -> serde_json::Value {
+    let modes: Vec<serde_json::Value> = (0..r.frequencies_hz.len())
+        .map(|j| {
+            serde_json::json!({
+                "mode": j + 1,
+                "frequency_hz": r.frequencies_hz[j],
+                "effective_mass": DIRECTIONS.iter().enumerate().map(|(k, d)| (d.to_string(), serde_json::json!(r.effective_mass.effective_mass[j][k]))).collect::<serde_json::Map<_, _>>(),
+                "effective_mass_fraction": DIRECTIONS.iter().enumerate().map(|(k, d)| (d.to_string(), serde_json::json!(r.effective_mass.fraction[j][k]))).collect::<serde_json::Map<_, _>>(),
+            })
+        })
+        .collect();
+    let diagnostics = r.diagnostics.as_ref().map(|d| {
+        serde_json::json!({
+            "sturm_count_below_max": d.sturm_count_below_max,
+            "max_relative_residual": d.max_relative_residual,
+            "n_factorisations": d.n_factorisations,
+            "factor_nnz": d.factor_nnz,
+            "termination": format!("{:?}", d.termination),
+        })
+    });
+    serde_json::json!({
+        "frequencies_hz": r.frequencies_hz,
+        "dof_count": r.n_dof,
+        "n_grids": r.grid_ids.len(),
+        "total_mass_kg": r.effective_mass.total[0],
+        "autospc_dofs": r.autospc.len(),
+        "modes": modes,
+        "source": source,
+        "deck_hash": format!("{:016x}", deck.content_hash),
+        "read_seconds": read_s,
+        "seconds": seconds,
+        "diagnostics": diagnostics,
+    })
+}
+
+fn print_table(r: &ModalResult, source: &str, seconds: f64) {
+    let mut rows = vec![["mode", "frequency (Hz)", "T1 %", "T2 %", "T3 %", "R1 %", "R2 %", "R3 %"].map(String::from).to_vec()];
+    for j in 0..r.frequencies_hz.len() {
+        let mut row = vec![(j + 1).to_string(), cell(r.frequencies_hz[j])];
+        row.extend((0..6).map(|k| format!("{:.1}", 100.0 * r.effective_mass.fraction[j][k])));
+        rows.push(row);
+    }
+    print!("{}", table::render(&rows));
+    println!("{} modes, {} DOF ({} removed by AUTOSPC), total mass {:.2} kg; modes {source} in {seconds:.1} s", r.frequencies_hz.len(), r.n_dof, r.autospc.len(), r.effective_mass.total[0]);
+}

@@ -1,0 +1,37 @@
+//! Sparse generalised symmetric eigen solver for structural dynamics (nrev `fem::eigen`).
+//!
+//! Solves $K \phi = \lambda M \phi$ for the modes selected by a [`ModeRequest`] (NASTRAN
+//! EIGRL V1/V2/ND), with $K$ (stiffness) and $M$ (mass) symmetric positive semi-definite
+//! `faer` sparse matrices in consistent SI units: $\lambda = \omega^2$ (rad²/s²),
+//! $f = \omega / 2\pi$ (Hz). Free–free structures ($\lambda = 0$ rigid-body modes) and
+//! lumped masses with massless DOFs are supported; a DOF with neither stiffness nor mass makes
+//! the pencil singular and is reported ([`Error::SingularShift`]).
+//!
+//! Method: shift-invert block Lanczos of this crate (`lanczos` module) on faer's supernodal
+//! sparse $LDL^\top$ of $K - \sigma M$ (`factor` module; symbolic analysis once, numeric per
+//! shift), full $M$-reorthogonalisation, thick restart with locking, Sturm-sequence checks from
+//! the inertia of the factor so that no mode of the requested band is missed (`solve` module),
+//! and a final Rayleigh–Ritz that makes the modes mass-normalised, $\Phi^\top M \Phi = I$.
+//!
+//! [`punch`] reads and writes NASTRAN SOL 103 punch files (eigenvalues and eigenvectors).
+//!
+//! Parallelism: faer's factorisation, solves and dense products use `Par::rayon` with
+//! [`EigenParams::n_threads`] threads (0 = the whole rayon pool); the sparse products of this
+//! crate use as many scoped threads.
+#![allow(non_snake_case)]
+
+mod error;
+mod factor;
+mod lanczos;
+mod params;
+mod pencil;
+pub mod punch;
+mod request;
+mod rng;
+mod solve;
+
+pub use error::Error;
+pub use params::EigenParams;
+pub use pencil::{Storage, SymmetricPencil};
+pub use request::ModeRequest;
+pub use solve::{Diagnostics, Modes, Termination, solve_modes};

@@ -1,0 +1,121 @@
+//! Modes to and from NASTRAN SOL 103 punch files, and the modes cache.
+//!
+//! - **Export**: nrev's modes as a punch file (`$EIGENVECTOR` blocks, see
+//!   [`crate::fem::eigen::punch`]), shapes on every grid DOF in its CD frame.
+//! - **Import**: a punch file from NASTRAN (or nrev) for the same deck replaces nrev's own
+//!   solve; the shapes are restricted to the analysis DOFs of nrev's assembly (their
+//!   values at independent DOFs) and the effective masses recomputed with nrev's mass
+//!   matrix.
+//! - **Cache**: `modes-<deck hash>-<mass>-<request>.pch` in a cache folder. The key holds
+//!   the deck's content hash (every included file), the mass formulation and the mode
+//!   request, so an edited deck or a different band never reuses stale modes.
+
+use super::assembly::System;
+use super::eigen::punch::{GridDofs, read_punch, write_punch};
+use super::eigen::{EigenParams, ModeRequest};
+use super::error::{Error, Result};
+use super::model::Model;
+use super::modes::{ModalResult, effective_mass, modes_of};
+use faer::Mat;
+use std::path::{Path, PathBuf};
+
+/// Every grid DOF in the row order of [`ModalResult::shapes`] (6 per grid).
+fn all_grid_dofs(grid_ids: &[u32]) -> Vec<GridDofs> {
+    grid_ids.iter().enumerate().map(|(i, &g)| GridDofs { grid_id: u64::from(g), dofs: std::array::from_fn(|c| Some(6 * i + c)) }).collect()
+}
+
+/// The punch text of `result`.
+pub fn to_punch(result: &ModalResult, title: &str) -> Result<String> {
+    write_punch(&result.eigenvalues_rad2_s2, result.shapes.as_ref(), &all_grid_dofs(&result.grid_ids), title).map_err(|e| Error::Punch(e.to_string()))
+}
+
+/// Modes of `model` read from punch text (`source` names it in errors).
+pub fn from_punch(model: &Model, system: &System, text: &str, source: &str) -> Result<ModalResult> {
+    let punch = read_punch(text).map_err(|e| Error::Punch(format!("{source}: {e}")))?;
+    let unknown: Vec<u64> = punch.grid_ids.iter().copied().filter(|g| u32::try_from(*g).map_or(true, |g| !model.grid_ids.contains(&g))).take(5).collect();
+    if !unknown.is_empty() {
+        return Err(Error::Punch(format!("{source}: grids {unknown:?} are not in the deck: the punch file is for another model")));
+    }
+    let n_global = 6 * model.grid_ids.len();
+    let shapes = punch.to_shapes(&all_grid_dofs(&model.grid_ids), n_global).map_err(|e| Error::Punch(format!("{source}: {e}")))?;
+    let to_global = system.dofs.reduced_to_global();
+    let mut reduced = Mat::<f64>::zeros(to_global.len(), shapes.ncols());
+    for j in 0..shapes.ncols() {
+        for (i, &g) in to_global.iter().enumerate() {
+            reduced[(i, j)] = shapes[(g, j)];
+        }
+    }
+    let frequencies_hz = punch.eigenvalues_rad2_s2.iter().map(|l| l.max(0.0).sqrt() / std::f64::consts::TAU).collect();
+    Ok(ModalResult {
+        frequencies_hz,
+        eigenvalues_rad2_s2: punch.eigenvalues_rad2_s2.clone(),
+        grid_ids: model.grid_ids.clone(),
+        shapes,
+        effective_mass: effective_mass(model, system, &reduced, model.reference_point_m),
+        n_dof: system.dofs.n_reduced(),
+        autospc: system.autospc.clone(),
+        diagnostics: None,
+    })
+}
+
+/// The cache file of a deck (content hash), mass formulation and request.
+pub fn cache_path(dir: &Path, deck_hash: u64, model: &Model, request: &ModeRequest) -> PathBuf {
+    let part = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:e}"));
+    dir.join(format!(
+        "modes-{deck_hash:016x}-{:?}-{}-{}-{}.pch",
+        model.mass_formulation,
+        part(request.f_min_hz),
+        part(request.f_max_hz),
+        request.n_modes.map_or("all".to_string(), |n| n.to_string())
+    ))
+}
+
+/// Modes of `model`: from the cache file when it exists, else solved and cached.
+/// Returns the modes and whether they came from the cache.
+pub fn cached_modes(model: &Model, system: &System, request: &ModeRequest, cache_file: &Path) -> Result<(ModalResult, bool)> {
+    if let Ok(text) = std::fs::read_to_string(cache_file) {
+        if let Ok(result) = from_punch(model, system, &text, &cache_file.display().to_string()) {
+            return Ok((result, true));
+        }
+    }
+    let result = modes_of(model, system, request, &EigenParams::default(), model.reference_point_m)?;
+    // Written beside and renamed, so a killed run never leaves a half-written cache.
+    if let Some(dir) = cache_file.parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    let partial = cache_file.with_extension("pch.partial");
+    if std::fs::write(&partial, to_punch(&result, "nrev modes cache")?).is_ok() {
+        let _ = std::fs::rename(&partial, cache_file);
+    }
+    Ok((result, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fem::{Params, assemble, resolve};
+
+    /// A free CBAR beam: its modes through a punch file come back to punch precision, with
+    /// the same effective masses.
+    #[test]
+    fn modes_survive_a_punch_round_trip() {
+        let deck = crate::nastran::parse_deck_str(include_str!("../../tests/decks/free_free_cbar.bdf"), "free_free_cbar.bdf").unwrap();
+        let model = resolve(&deck, &Params::default()).unwrap();
+        let system = assemble(&model).unwrap();
+        let request = ModeRequest { f_max_hz: Some(300.0), ..ModeRequest::default() };
+        let solved = modes_of(&model, &system, &request, &EigenParams::default(), model.reference_point_m).unwrap();
+        let text = to_punch(&solved, "t").unwrap();
+        let read = from_punch(&model, &system, &text, "t.pch").unwrap();
+        assert_eq!(read.frequencies_hz.len(), solved.frequencies_hz.len());
+        for (a, b) in read.frequencies_hz.iter().zip(&solved.frequencies_hz) {
+            assert!((a - b).abs() <= 1e-6 * b.max(1.0), "{a} vs {b}");
+        }
+        for (a, b) in read.effective_mass.fraction.iter().zip(&solved.effective_mass.fraction) {
+            for k in 0..6 {
+                assert!((a[k] - b[k]).abs() < 1e-5, "{a:?} vs {b:?}");
+            }
+        }
+        let other = text.replace("         1       G", "    999999       G");
+        assert!(from_punch(&model, &system, &other, "o.pch").is_err());
+    }
+}

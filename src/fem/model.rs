@@ -1,0 +1,172 @@
+//! [`Model`]: a deck resolved for analysis — grids indexed, positions and displacement
+//! frames in basic, properties and materials attached to each element, constraints by DOF.
+//!
+//! Global DOF numbering: grid index `g` (ascending grid id) × 6 + component (0..6 for
+//! T1, T2, T3, R1, R2, R3), in the grid's displacement (CD) frame.
+
+use std::path::PathBuf;
+
+use crate::nastran::Loc;
+
+use crate::fem::element::MassFormulation;
+use crate::fem::element::bar::{BeamGeometry, BeamSection};
+use crate::fem::element::celas::ScalarSpring;
+use crate::fem::element::rod::RodSection;
+use crate::fem::element::shell::ShellSection;
+use crate::fem::geometry::{Mat3, Vec3};
+use crate::fem::material::Material;
+
+/// A resolved element (structural element or concentrated mass).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelElement {
+    /// Card name (`CQUAD4`, `CONM2` …).
+    pub card: &'static str,
+    /// Element id.
+    pub id: u32,
+    /// Where the card is.
+    pub loc: Loc,
+    /// Grid indices in card order.
+    pub grids: Vec<usize>,
+    /// Formulation and properties.
+    pub kind: ElementKind,
+}
+
+/// Formulation and resolved properties of an element.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ElementKind {
+    /// CROD / CONROD.
+    Rod {
+        /// Section.
+        section: RodSection,
+        /// Material.
+        material: Material,
+    },
+    /// CBAR / CBEAM (positions in `geometry` are filled at assembly from the grids).
+    Beam {
+        /// Offsets (basic), orientation (basic) and pin flags.
+        geometry: BeamGeometry,
+        /// Section.
+        section: BeamSection,
+        /// Material.
+        material: Material,
+    },
+    /// CQUAD4.
+    Quad4 {
+        /// PSHELL (with the element's ZOFFS and averaged corner thickness).
+        section: ShellSection,
+    },
+    /// CTRIA3.
+    Tria3 {
+        /// PSHELL.
+        section: ShellSection,
+    },
+    /// CHEXA (8).
+    Hexa8 {
+        /// Material.
+        material: Material,
+    },
+    /// CPENTA (6).
+    Penta6 {
+        /// Material.
+        material: Material,
+    },
+    /// CTETRA (4).
+    Tetra4 {
+        /// Material.
+        material: Material,
+    },
+    /// CONM2: mass, cg offset and inertia about the cg, in basic.
+    Mass {
+        /// Mass, kg (before WTMASS).
+        mass_kg: f64,
+        /// x_cg − x_grid in basic, m.
+        offset_m: Vec3,
+        /// Inertia tensor about the cg in basic, kg·m².
+        inertia_kg_m2: Mat3,
+    },
+}
+
+/// A resolved RBE2 or RBE3.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RigidElement {
+    /// RBE2: `u_m = u_n + θ_n × (x_m − x_n)`, `θ_m = θ_n` on the components `components`.
+    Rbe2 {
+        /// Element id.
+        id: u32,
+        /// Where the card is.
+        loc: Loc,
+        /// Independent grid index.
+        independent: usize,
+        /// Dependent components (bit c = component c, 0..6).
+        components: u8,
+        /// Dependent grid indices.
+        dependent: Vec<usize>,
+    },
+    /// RBE3: reference grid motion = weighted least-squares fit of the groups.
+    Rbe3 {
+        /// Element id.
+        id: u32,
+        /// Where the card is.
+        loc: Loc,
+        /// Reference (dependent) grid index.
+        reference: usize,
+        /// Reference components (bit c = component c).
+        components: u8,
+        /// (weight, component bits, grid indices).
+        groups: Vec<(f64, u8, Vec<usize>)>,
+    },
+}
+
+/// A deck resolved for analysis.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Files of the deck (for error messages).
+    pub files: Vec<PathBuf>,
+    /// Grid ids by index (ascending).
+    pub grid_ids: Vec<u32>,
+    /// Grid positions in basic, m.
+    pub positions_m: Vec<Vec3>,
+    /// Displacement frames: `u_basic = T u_CD` (columns = CD axes in basic); identity for CD = 0.
+    pub displacement_frames: Vec<Mat3>,
+    /// Elements and concentrated masses.
+    pub elements: Vec<ModelElement>,
+    /// Scalar springs on global DOFs.
+    pub springs: Vec<ScalarSpring>,
+    /// Rigid and interpolation elements.
+    pub rigids: Vec<RigidElement>,
+    /// SPC'd global DOFs (selected SPC set and GRID PS), sorted, unique.
+    pub spc_dofs: Vec<usize>,
+    /// Mass formulation used.
+    pub mass_formulation: MassFormulation,
+    /// WTMASS factor applied to all mass.
+    pub wtmass: f64,
+    /// Drilling penalty factor for shells.
+    pub k6rot: f64,
+    /// Whether AUTOSPC runs.
+    pub autospc: bool,
+    /// AUTOSPC singularity ratio.
+    pub autospc_ratio: f64,
+    /// Reference point of the modal effective masses (basic, m): the grid of
+    /// `PARAM,GRDPNT` if given (as NASTRAN's MEFFMASS), else the basic origin.
+    pub reference_point_m: Vec3,
+    /// Non-fatal notes from resolve (ignored cards or fields).
+    pub warnings: Vec<String>,
+}
+
+impl Model {
+    /// Number of grids.
+    pub fn n_grids(&self) -> usize {
+        self.grid_ids.len()
+    }
+
+    /// Index of grid `id`.
+    pub fn grid_index(&self, id: u32) -> Option<usize> {
+        self.grid_ids.binary_search(&id).ok()
+    }
+
+    /// `file:line` of a location.
+    pub fn describe(&self, loc: Loc) -> String {
+        let file = self.files.get(loc.file.0 as usize).map(|p| p.display().to_string()).unwrap_or_default();
+        format!("{file}:{}", loc.line)
+    }
+}

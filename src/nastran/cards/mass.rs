@@ -1,0 +1,89 @@
+//! CONM2: concentrated mass at a grid.
+//!
+//! | 1     | 2   | 3   | 4   | 5   | 6   | 7   | 8 | 9 |
+//! |-------|-----|-----|-----|-----|-----|-----|---|---|
+//! | CONM2 | EID | G   | CID | M   | X1  | X2  | X3|   |
+//! |       | I11 | I21 | I22 | I31 | I32 | I33 |   |   |
+//!
+//! - CID: coordinate system of the offset X and the inertias (default 0; -1 = X is the
+//!   centre of gravity in the basic system and the inertias are in basic).
+//! - M: mass; X1-X3: offset of the centre of gravity from G; Iij: mass moments of inertia
+//!   about the centre of gravity (all default 0.0).
+//!
+//! The inertia matrix is `[[I11, −I21, −I31], [−I21, I22, −I32], [−I31, −I32, I33]]`: I21,
+//! I31, I32 are products of inertia entered with the QRG sign convention
+//! (`I21 = ∫ x y dm`, so the off-diagonal terms are their negatives).
+
+use super::Loc;
+
+/// A CONM2 card.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Conm2 {
+    /// Element id (EID).
+    pub eid: u32,
+    /// Grid (G).
+    pub grid: u32,
+    /// Coordinate system (CID, default 0, -1 allowed).
+    pub cid: i32,
+    /// Mass (M).
+    pub mass: f64,
+    /// Centre-of-gravity offset X1-X3.
+    pub offset: [f64; 3],
+    /// Inertias I11, I21, I22, I31, I32, I33 (lower triangle, row by row).
+    pub inertia: [f64; 6],
+    /// Where the card starts.
+    pub loc: Loc,
+}
+
+use crate::nastran::Error;
+use crate::nastran::field::Fields;
+use crate::nastran::writer::Out;
+
+impl Conm2 {
+    pub(crate) fn parse(f: &Fields<'_>) -> Result<Conm2, Error> {
+        f.max_fields(15)?;
+        f.blank(8, "-", "blank")?;
+        let cid = f.int_or(3, "CID", 0)?;
+        if cid < -1 || cid > i32::MAX as i64 {
+            return Err(f.field_error(3, "CID", "integer >= -1"));
+        }
+        const I: [&str; 6] = ["I11", "I21", "I22", "I31", "I32", "I33"];
+        let mut inertia = [0.0; 6];
+        for (k, name) in I.iter().enumerate() {
+            inertia[k] = f.real_or(9 + k, name, 0.0)?;
+        }
+        Ok(Conm2 {
+            eid: f.id(1, "EID")?,
+            grid: f.id(2, "G")?,
+            cid: cid as i32,
+            mass: f.real_or(4, "M", 0.0)?,
+            offset: [f.real_or(5, "X1", 0.0)?, f.real_or(6, "X2", 0.0)?, f.real_or(7, "X3", 0.0)?],
+            inertia,
+            loc: f.loc(),
+        })
+    }
+
+    pub(crate) fn to_fields(&self) -> Vec<Out> {
+        let mut v = vec![Out::id(self.eid), Out::id(self.grid), Out::Int(self.cid.into()), Out::Real(self.mass)];
+        v.extend(self.offset.map(Out::Real));
+        v.push(Out::Blank);
+        v.extend(self.inertia.map(Out::Real));
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::nastran::parse_deck_str;
+
+    #[test]
+    fn conm2_fields() {
+        let d = parse_deck_str("CONM2,1,5,,10.\nCONM2,2,5,-1,1.,.1,.2,.3\n,1.,.1,2.,.2,.3,3.\n", "c.bdf").unwrap();
+        let m = &d.masses[&1];
+        assert_eq!((m.grid, m.cid, m.mass, m.offset, m.inertia), (5, 0, 10.0, [0.0; 3], [0.0; 6]));
+        let m = &d.masses[&2];
+        assert_eq!((m.cid, m.offset, m.inertia), (-1, [0.1, 0.2, 0.3], [1.0, 0.1, 2.0, 0.2, 0.3, 3.0]));
+        let e = parse_deck_str("CONM2,1,5,-2\n", "c.bdf").unwrap_err().to_string();
+        assert!(e.contains("CONM2 field 4 (CID): expected integer >= -1"), "{e}");
+    }
+}
