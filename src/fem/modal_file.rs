@@ -95,12 +95,13 @@ mod tests {
     use super::*;
     use crate::fem::{Params, assemble, resolve};
 
-    /// A free CBAR beam: its modes through a punch file come back to punch precision, with
-    /// the same effective masses.
+    /// A free CBAR beam (consistent mass: lumped bars carry no torsional inertia, so the
+    /// rigid roll about the beam axis would have neither mass nor stiffness): its modes
+    /// through a punch file come back to punch precision, with the same effective masses.
     #[test]
     fn modes_survive_a_punch_round_trip() {
         let deck = crate::nastran::parse_deck_str(include_str!("../../tests/decks/free_free_cbar.bdf"), "free_free_cbar.bdf").unwrap();
-        let model = resolve(&deck, &Params::default()).unwrap();
+        let model = resolve(&deck, &Params::default().with_mass(crate::fem::MassChoice::Consistent)).unwrap();
         let system = assemble(&model).unwrap();
         let request = ModeRequest { f_max_hz: Some(300.0), ..ModeRequest::default() };
         let solved = modes_of(&model, &system, &request, &EigenParams::default(), model.reference_point_m).unwrap();

@@ -13,7 +13,8 @@
 //!    every admissible effect is fitted on top of the current model (all parameters
 //!    re-fitted) and the one with the lowest BIC among those that beat the current model
 //!    ([`super::selection::compare`]) is added; after each addition every earlier effect
-//!    is tried for removal. Effects whose fits are within 2 of the chosen one's BIC are
+//!    is tried for removal. A candidate tried again at a later step starts from its
+//!    previous fit. Effects whose fits are within 2 of the chosen one's BIC are
 //!    reported as indistinguishable on these recordings. Up to `max_effects` effects; none
 //!    when nothing beats the calibrated nominal beyond the noise.
 
@@ -334,12 +335,22 @@ pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagno
     let mut candidates = Vec::new();
     let mut current = nominal.clone();
     let mut added: Vec<(&'static str, EffectEvidence)> = Vec::new();
+    // A candidate tried again at a later step starts from where its last fit ended
+    // (one refinement instead of a screened grid: the path models are the costly ones).
+    let mut last_fit: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
     for step in 1..=options.max_effects {
         let mut tried: Vec<(Fitted, Evidence)> = Vec::new();
         for effect in LIBRARY.iter().copied().filter(|e| admissible(*e, &current.effects, coulomb_nominal)) {
             let effects: Vec<&'static dyn Effect> = current.effects.iter().copied().chain([effect]).collect();
+            let mut start = current.params.clone();
+            if let Some(previous) = last_fit.get(effect.name()) {
+                start.effects.push(previous.clone());
+            }
             let clock = std::time::Instant::now();
-            if let Some(f) = fit(&data, &effects, &current.params) {
+            if let Some(f) = fit(&data, &effects, &start) {
+                if let Some(p) = f.params.effects.last() {
+                    last_fit.insert(effect.name(), p.clone());
+                }
                 let evidence = compare(&f, &current);
                 candidates.push(CandidateScore {
                     step,
