@@ -14,13 +14,14 @@
 //!    re-fitted) and the one with the lowest BIC among those that beat the current model
 //!    ([`super::selection::compare`]) is added; after each addition every earlier effect
 //!    is tried for removal. A candidate tried again at a later step starts from its
-//!    previous fit. Effects whose fits are within 2 of the chosen one's BIC are
+//!    previous fit; a simulated path effect that made the model worse when last tried
+//!    (ΔBIC ≥ 0) is not tried again. Effects whose fits are within 2 of the chosen one's BIC are
 //!    reported as indistinguishable on these recordings. Up to `max_effects` effects; none
 //!    when nothing beats the calibrated nominal beyond the noise.
 
 use super::campaign::{Campaign, NominalModel, Role};
 use super::device::{Params, predict};
-use super::effects::{Effect, LIBRARY, Scales};
+use super::effects::{Effect, LIBRARY, Part, Scales};
 use super::location::{Location, locate_residuals};
 use super::motion::Motion;
 use super::selection::{Data, Evidence, Fitted, admissible, compare, fit};
@@ -336,11 +337,17 @@ pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagno
     let mut current = nominal.clone();
     let mut added: Vec<(&'static str, EffectEvidence)> = Vec::new();
     // A candidate tried again at a later step starts from where its last fit ended
-    // (one refinement instead of a screened grid: the path models are the costly ones).
+    // (one refinement instead of a screened grid: the path models are the costly ones);
+    // a simulated path effect that made the model worse when last tried (ΔBIC ≥ 0) is not
+    // tried again (static candidates cost little, and one masked at a step can matter
+    // at the next).
     let mut last_fit: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
+    let mut hopeless: Vec<&'static str> = Vec::new();
     for step in 1..=options.max_effects {
         let mut tried: Vec<(Fitted, Evidence)> = Vec::new();
-        for effect in LIBRARY.iter().copied().filter(|e| admissible(*e, &current.effects, coulomb_nominal)) {
+        let candidates_now: Vec<&'static dyn Effect> =
+            LIBRARY.iter().copied().filter(|e| admissible(*e, &current.effects, coulomb_nominal) && !hopeless.contains(&e.name())).collect();
+        for effect in candidates_now {
             let effects: Vec<&'static dyn Effect> = current.effects.iter().copied().chain([effect]).collect();
             let mut start = current.params.clone();
             if let Some(previous) = last_fit.get(effect.name()) {
@@ -352,6 +359,9 @@ pub fn diagnose(campaign: &Campaign, options: Options) -> anyhow::Result<(Diagno
                     last_fit.insert(effect.name(), p.clone());
                 }
                 let evidence = compare(&f, &current);
+                if evidence.delta_bic >= 0.0 && effect.part() == Part::Path {
+                    hopeless.push(effect.name());
+                }
                 candidates.push(CandidateScore {
                     step,
                     effects: f.names(),

@@ -8,7 +8,7 @@
 //! $10^{-5}\max(|z_j|, 1)$ (the residuals of friction models are only piecewise smooth, so
 //! smaller steps measure round-off), its columns evaluated in parallel. Steps are clipped
 //! to the bounds; $\lambda$ falls ×3 on success and rises ×4 on failure. It stops when a
-//! step lowers $\|r\|^2$ by less than $10^{-7}$ relative, or after `max_iterations`.
+//! step lowers $\|r\|^2$ by less than $10^{-10}$ relative, or after `max_iterations`.
 //!
 //! The covariance factor returned is $(J^TJ)^{-1}$ in the original units, at the optimum:
 //! the caller scales it by its noise variance.
@@ -118,7 +118,7 @@ pub fn minimize(f: &Residuals, start: &[f64], space: &Space, max_iterations: usi
                 let relative = (current - value) / current.max(f64::MIN_POSITIVE);
                 (z, r, current) = (trial, rt, value);
                 lambda = (lambda / 3.0).max(1e-12);
-                improved = relative > 1e-7;
+                improved = relative > 1e-10;
                 break;
             }
             lambda *= 4.0;

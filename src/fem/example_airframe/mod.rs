@@ -48,7 +48,7 @@ pub const DEFAULT_N_NODES: usize = 30_000;
 /// # Example
 /// ```
 /// let mut deck = Vec::new();
-/// let summary = example::write_example_airframe(2_000, &mut deck)?;
+/// let summary = nrev::fem::example_airframe::write_example_airframe(2_000, &mut deck)?;
 /// assert!((summary.n_nodes as f64 - 2_000.0).abs() < 200.0);
 /// assert_eq!(summary.struts[0].element_id, 11);
 /// # Ok::<(), Box<dyn std::error::Error>>(())

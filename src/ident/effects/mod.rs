@@ -160,7 +160,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_are_unique_and_parameters_carry_units() {
+    fn names_are_unique_and_starts_lie_within_bounds() {
         let mut names: Vec<&str> = LIBRARY.iter().map(|e| e.name()).collect();
         names.sort();
         names.dedup();
