@@ -128,7 +128,8 @@ fn locate_one(motion: &Motion, config: &str, model: &[f64]) -> RecordingLocation
     let harmonic_power_share = (1..power.len()).filter(|&k| near_harmonic(k)).map(|k| power[k]).sum::<f64>() / total;
     let lowest = ((0.5 * frequency_hz / bin).ceil() as usize).max(1);
     let residual_peak_hz = (lowest..power.len()).filter(|&k| !near_harmonic(k)).max_by(|&a, &b| power[a].total_cmp(&power[b])).map_or(f64::NAN, |k| k as f64 * bin);
-    let amplitude_m = 0.5 * (super::rank::percentile(&super::rank::sorted(&motion.displacement_m), 0.99) - super::rank::percentile(&super::rank::sorted(&motion.displacement_m), 0.01));
+    let sorted_x = super::rank::sorted(&motion.displacement_m);
+    let amplitude_m = 0.5 * (super::rank::percentile(&sorted_x, 0.99) - super::rank::percentile(&sorted_x, 0.01));
     RecordingLocation {
         file: motion.file.clone(),
         config: config.to_string(),
