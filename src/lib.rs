@@ -20,6 +20,7 @@
 //! attenuation* (`shared/seed/inerter-paper.txt`). All quantities are SI.
 #![deny(missing_docs)]
 
+pub mod airframe;
 pub mod cli;
 pub mod fem;
 pub mod ident;

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 a failure while running, 2 bad input (arguments, files,
 //! parameters out of range), 3 a study finished with failed samples.
 
+mod airframe;
 mod bench;
 mod diagnose;
 mod export;
@@ -59,6 +60,9 @@ enum Command {
     /// NASTRAN decks: modes (shift-invert Lanczos, punch import/export) and the example airframe.
     #[command(subcommand)]
     Fem(fem::FemCommand),
+    /// The detailed helicopter model (paper §3.2): Craig–Bampton airframe and gearbox,
+    /// inerters on the struts, seat vibration with friction.
+    Airframe(airframe::AirframeArgs),
 }
 
 /// The `--db` default.
@@ -153,6 +157,7 @@ pub fn main() -> ExitCode {
         Command::Bench(command) => bench::run(&command),
         Command::Diagnose(args) => diagnose::run(&args),
         Command::Fem(command) => fem::run(&command),
+        Command::Airframe(args) => airframe::run(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -78,7 +78,7 @@ pub struct AssemblyTimings {
 const CHUNK: usize = 2048;
 
 /// Element matrices transformed to the grids' displacement (CD) frames.
-fn element_matrices_cd(model: &Model, el: &ModelElement) -> Result<ElementMatrices> {
+pub(crate) fn element_matrices_cd(model: &Model, el: &ModelElement) -> Result<ElementMatrices> {
     let mut em = element_matrices(model, el)?;
     if el.grids.iter().any(|&g| !is_identity(&model.displacement_frames[g])) {
         let per_node = em.dofs_per_node / 3;

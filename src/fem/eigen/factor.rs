@@ -268,6 +268,39 @@ impl ShiftedFactoriser {
     }
 }
 
+/// A factor of $K - \sigma M$ for repeated solves: static responses ($\sigma = 0$, or a small
+/// negative shift for free structures), direct frequency responses ($\sigma = \omega^2$, the
+/// undamped dynamic stiffness) and constraint modes. The symbolic analysis is done once;
+/// each [`Self::factorise`] refactorises numerically.
+pub struct ShiftedSystem {
+    inner: ShiftedFactoriser,
+}
+
+impl ShiftedSystem {
+    /// Symbolic analysis of the pencil's pattern; `par` for the factorisations and solves.
+    pub fn new(pencil: &SymmetricPencil, par: Par) -> Result<Self, Error> {
+        Ok(Self { inner: ShiftedFactoriser::new(pencil, par)? })
+    }
+
+    /// Factorises $K - \sigma M$ (`sigma_rad2_s2` = $\omega^2$) exactly at `sigma_rad2_s2`;
+    /// returns the number of eigenvalues below it (negative pivots).
+    ///
+    /// Errors: [`Error::SingularShift`] when the shifted matrix is singular (a mode exactly at
+    /// the shift, or a DOF with no stiffness at $\sigma = 0$).
+    pub fn factorise(&mut self, sigma_rad2_s2: f64) -> Result<usize, Error> {
+        self.inner.try_factorise(sigma_rad2_s2).map(|i| i.n_negative).map_err(|dof| Error::SingularShift { dof, sigma_rad2_s2 })
+    }
+
+    /// Solves $(K - \sigma M) X = B$ in place.
+    ///
+    /// # Panics
+    /// If no factorisation succeeded yet or `rhs` has the wrong number of rows.
+    #[track_caller]
+    pub fn solve_in_place(&mut self, rhs: MatMut<'_, f64>) {
+        self.inner.solve_in_place(rhs);
+    }
+}
+
 fn try_zeros(len: usize) -> Result<Vec<f64>, faer::sparse::FaerError> {
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| faer::sparse::FaerError::OutOfMemory)?;

@@ -34,4 +34,5 @@ pub use error::Error;
 pub use params::EigenParams;
 pub use pencil::{Storage, SymmetricPencil};
 pub use request::ModeRequest;
-pub use solve::{Diagnostics, Modes, Termination, solve_modes};
+pub use factor::ShiftedSystem;
+pub use solve::{Diagnostics, Modes, Termination, dense_symmetric_definite_eigen, solve_modes};

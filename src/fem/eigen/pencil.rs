@@ -72,10 +72,25 @@ impl SymmetricPencil {
         self.k.n
     }
 
+    /// $K X$ (`n_threads` threads, 0 = all).
+    pub fn stiffness_times(&self, x: MatRef<'_, f64>, n_threads: usize) -> Mat<f64> {
+        self.k.times(x, threads_or_all(n_threads))
+    }
+
+    /// $M X$ (`n_threads` threads, 0 = all).
+    pub fn mass_times(&self, x: MatRef<'_, f64>, n_threads: usize) -> Mat<f64> {
+        self.m.times(x, threads_or_all(n_threads))
+    }
+
     /// Number of DOFs whose mass diagonal is zero (massless DOFs).
     pub fn n_massless_dof(&self) -> usize {
         self.m.diagonal().into_iter().filter(|&d| d == 0.0).count()
     }
+}
+
+/// `n_threads`, or the whole rayon pool for 0.
+fn threads_or_all(n_threads: usize) -> usize {
+    if n_threads == 0 { rayon::current_num_threads() } else { n_threads }
 }
 
 /// Entries of column `j` as (row, value), sorted by row, duplicates summed.

@@ -31,7 +31,7 @@ use crate::fem::eigen::pencil::SymmetricPencil;
 use crate::fem::eigen::rng::SplitMix64;
 use crate::fem::eigen::{EigenParams, Error, ModeRequest};
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Side};
+use faer::{Accum, Mat, MatRef, Side};
 
 /// Smallest default Lanczos basis (vectors), so that reruns for a few missing modes still
 /// have room to converge.
@@ -322,6 +322,27 @@ fn median_diagonal_ratio(pencil: &SymmetricPencil) -> f64 {
     *r.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
+/// Dense symmetric-definite eigenproblem $A z = \lambda B z$ ($B \succ 0$): eigenvalues
+/// ascending and $B$-orthonormal vectors ($Z^\top B Z = I$). Both matrices are symmetrised
+/// first, so round-off asymmetry of assembled products does not matter.
+///
+/// Method: $B = L L^\top$, $C = L^{-1} A L^{-\top} = U \Lambda U^\top$, $Z = L^{-\top} U$.
+pub fn dense_symmetric_definite_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>, par: faer::Par) -> Result<(Vec<f64>, Mat<f64>), Error> {
+    let a = faer::Scale(0.5) * (a + a.transpose());
+    let b = faer::Scale(0.5) * (b + b.transpose());
+    let llt = b.llt(Side::Lower).map_err(|e| Error::Internal(format!("Gram (mass) matrix is not positive definite: {e:?}")))?;
+    let l = llt.L();
+    let mut c = a.clone();
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, c.as_mut(), par);
+    let mut ct = c.transpose().to_owned();
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, ct.as_mut(), par);
+    let c = faer::Scale(0.5) * (&ct + ct.transpose());
+    let evd = c.self_adjoint_eigen(Side::Lower).map_err(|e| Error::Internal(format!("dense eigen solve failed: {e:?}")))?;
+    let mut z = evd.U().to_owned();
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), z.as_mut(), par);
+    Ok((evd.S().column_vector().iter().copied().collect(), z))
+}
+
 /// Dense Rayleigh–Ritz of $(K, M)$ on span(`defl.x`); keeps the lowest `n_target` in
 /// $[lo, hi)$. Returns (eigenvalues, shapes, residuals, orthonormality error).
 fn final_rayleigh_ritz(
@@ -347,20 +368,7 @@ fn final_rayleigh_ritz(
     let mut b = Mat::zeros(k, k);
     matmul(a.as_mut(), Accum::Replace, x.transpose(), kx.as_ref(), 1.0, par);
     matmul(b.as_mut(), Accum::Replace, x.transpose(), mx, 1.0, par);
-    let a = faer::Scale(0.5) * (&a + a.transpose());
-    let b = faer::Scale(0.5) * (&b + b.transpose());
-    // B = L L^T, C = L^{-1} A L^{-T}, C = U diag(lambda) U^T, Z = L^{-T} U.
-    let llt = b.llt(Side::Lower).map_err(|e| Error::Internal(format!("Gram matrix of the modes is not positive definite: {e:?}")))?;
-    let l = llt.L();
-    let mut c = a.clone();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, c.as_mut(), par);
-    let mut ct = c.transpose().to_owned();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, ct.as_mut(), par);
-    let c = faer::Scale(0.5) * (&ct + ct.transpose());
-    let evd = c.self_adjoint_eigen(Side::Lower).map_err(|e| Error::Internal(format!("final Rayleigh-Ritz failed: {e:?}")))?;
-    let mut z = evd.U().to_owned();
-    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), z.as_mut(), par);
-    let lambda_all: Vec<f64> = evd.S().column_vector().iter().copied().collect();
+    let (lambda_all, z) = dense_symmetric_definite_eigen(a.as_ref(), b.as_ref(), par)?;
     // Ascending already; select the interval and the lowest n_target.
     let keep: Vec<usize> = (0..k).filter(|&i| lambda_all[i] >= lo && lambda_all[i] < hi).take(n_target).collect();
     let zk = Mat::from_fn(k, keep.len(), |r, c| z[(r, keep[c])]);
