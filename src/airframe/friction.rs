@@ -86,6 +86,8 @@
 //! friction", Trans. ASME APM-53-9 (1931) 107–115; Cameron & Griffin, J. Appl. Mech. 56 (1989)
 //! (AFT).
 
+#![allow(clippy::needless_range_loop)] // dense kernels index several arrays in step
+
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::fmt;
@@ -259,7 +261,7 @@ impl Default for HarmonicParams {
             max_newton_per_stage: 40,
             regularisation_start: 1.0,
             regularisation_final: 1e-4,
-            continuation_factor: 0.01,
+            continuation_factor: 0.1,
             stick_velocity_ratio: 0.01,
             equivalent: EquivalentParams::default(),
         }
@@ -340,7 +342,11 @@ pub struct HarmonicSolution {
 // Small dense LU (row major, partial pivoting) for f64 and Complex64, allocation free.
 
 trait Scalar:
-    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self> + std::ops::Div<Output = Self>
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
 {
     fn modulus(self) -> f64;
 }
@@ -499,6 +505,10 @@ pub fn equivalent_damping_block(
     let mut termination = Termination::Converged;
     if na > 0 && g_max > 0.0 {
         let mut v_prev: Vec<f64> = active.iter().map(|&i| omega * lin[i].norm()).collect();
+        // Below this share of its frictionless velocity an inerter counts as locked: the
+        // Newton iterates then approach g = 0 geometrically and their relative change stays
+        // large, so they are snapped to the lock instead of being followed.
+        let v_locked: Vec<f64> = v_prev.iter().map(|v| LOCK_VELOCITY_FRACTION * v).collect();
         let mut v = vec![0.0; na];
         let (mut psi, mut dg, mut trial_g) = (vec![0.0; na], vec![0.0; na], vec![0.0; na]);
         let mut jac = vec![0.0; na * na];
@@ -512,10 +522,17 @@ pub fn equivalent_damping_block(
             change = 0.0;
             for a in 0..na {
                 v[a] = g[a] * work.p[a].norm();
+                if v[a] < v_locked[a] && g[a] > 0.0 {
+                    g[a] = 0.0;
+                    v[a] = 0.0;
+                }
                 let scale = v[a].max(v_prev[a]);
-                if scale > 0.0 {
+                if scale > v_locked[a] {
                     change = f64::max(change, (v[a] - v_prev[a]).abs() / scale);
                 }
+            }
+            if g.iter().zip(&v).any(|(g, v)| *g == 0.0 && *v == 0.0) && !work.solve(&g, true) {
+                return Err(Error::Singular { what: "equivalent damping (iωG + diag(g))" });
             }
             v_prev.copy_from_slice(&v);
             if change < params.tolerance && residual < params.tolerance {
@@ -553,7 +570,9 @@ pub fn equivalent_damping_block(
                     for a in 0..na {
                         trial_g[a] = (g[a] + alpha * dg[a]).max(0.0);
                     }
-                    if work.solve(&trial_g, false) && work.psi(&trial_g, &gbar, &pstar, &mut psi) <= (1.0 - 1e-4 * alpha) * merit {
+                    if work.solve(&trial_g, false)
+                        && work.psi(&trial_g, &gbar, &pstar, &mut psi) <= (1.0 - 1e-4 * alpha) * merit
+                    {
                         accepted = true;
                         break;
                     }
@@ -603,7 +622,8 @@ pub fn equivalent_damping_block(
     }
     let output = (0..n_outputs)
         .map(|j| {
-            block.out_from_force[j] * force_n + active.iter().map(|&i| block.out_from_nl[(j, i)] * p_full[i]).sum::<Complex64>()
+            block.out_from_force[j] * force_n
+                + active.iter().map(|&i| block.out_from_nl[(j, i)] * p_full[i]).sum::<Complex64>()
         })
         .collect();
     Ok(EquivalentSolution {
@@ -618,6 +638,9 @@ pub fn equivalent_damping_block(
         termination,
     })
 }
+
+/// Velocity, as a share of the frictionless one, below which an inerter counts as locked.
+const LOCK_VELOCITY_FRACTION: f64 = 1e-12;
 
 #[inline]
 fn psi_phi(p_norm: f64, pstar: f64) -> f64 {
@@ -651,7 +674,16 @@ impl EqWork {
         }
         let rhs = active.iter().map(|&i| -iw * lin[i]).collect();
         let z = Complex64::new(0.0, 0.0);
-        Self { na, zg, rhs, lu: vec![z; na * na], piv: vec![0; na], p: vec![z; na], inv: vec![z; na * na], col: vec![z; na] }
+        Self {
+            na,
+            zg,
+            rhs,
+            lu: vec![z; na * na],
+            piv: vec![0; na],
+            p: vec![z; na],
+            inv: vec![z; na * na],
+            col: vec![z; na],
+        }
     }
 
     /// p = (iωG + diag g)⁻¹ rhs, and the inverse if asked. `false` when singular.
@@ -749,7 +781,6 @@ impl Aft {
         let (mut lo, mut hi) = if fa < 0.0 { (a, b) } else { (b, a) };
         let mut t = if fa != fb { (a - fa * (b - a) / (fb - fa)).clamp(a.min(b), a.max(b)) } else { 0.5 * (a + b) };
         for _ in 0..60 {
-            CROSS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let (v, dv) = self.velocity(t);
             let ft = v - level;
             if ft == 0.0 {
@@ -800,7 +831,15 @@ impl Aft {
                 n_stick += 1;
             }
         }
-        let region = |v: f64| if v > eps { 1i8 } else if v < -eps { -1 } else { 0 };
+        let region = |v: f64| {
+            if v > eps {
+                1i8
+            } else if v < -eps {
+                -1
+            } else {
+                0
+            }
+        };
         let mut bounds = std::mem::take(&mut self.bounds);
         bounds.clear();
         bounds.push(0.0);
@@ -811,7 +850,8 @@ impl Aft {
                 continue;
             }
             let (mut start, end) = (j as f64 * dt, (j + 1) as f64 * dt);
-            let levels: [(bool, f64); 2] = if r1 > r0 { [(r0 == -1, -eps), (r1 == 1, eps)] } else { [(r0 == 1, eps), (r1 == -1, -eps)] };
+            let levels: [(bool, f64); 2] =
+                if r1 > r0 { [(r0 == -1, -eps), (r1 == 1, eps)] } else { [(r0 == 1, eps), (r1 == -1, -eps)] };
             for (cross, level) in levels {
                 if cross {
                     start = self.crossing(start, end, level);
@@ -918,7 +958,11 @@ pub fn harmonic_balance_blocks(
     check_scalars(omega_rad_s, force_n, friction_n)?;
     let (n, nh) = (friction_n.len(), params.n_harmonics);
     if blocks.len() != nh {
-        return Err(Error::DimensionMismatch { what: "number of blocks (n_harmonics)", expected: nh, found: blocks.len() });
+        return Err(Error::DimensionMismatch {
+            what: "number of blocks (n_harmonics)",
+            expected: nh,
+            found: blocks.len(),
+        });
     }
     for b in blocks {
         check_block(b, n, n_outputs)?;
@@ -929,7 +973,14 @@ pub fn harmonic_balance_blocks(
     let x_scale = prob.d1.iter().fold(0.0, |a: f64, d| a.max(d.norm()));
     // Velocity scales V_i: equivalent-damping amplitude, else frictionless, else the largest.
     let mut vscale: Vec<f64> = (0..n)
-        .map(|i| omega * if eq.locked[i] || eq.elongation_m[i].norm() == 0.0 { prob.d1[i].norm() } else { eq.elongation_m[i].norm() })
+        .map(|i| {
+            omega
+                * if eq.locked[i] || eq.elongation_m[i].norm() == 0.0 {
+                    prob.d1[i].norm()
+                } else {
+                    eq.elongation_m[i].norm()
+                }
+        })
         .collect();
     let vmax = vscale.iter().cloned().fold(0.0, f64::max);
     vscale.iter_mut().filter(|v| **v == 0.0).for_each(|v| *v = vmax);
@@ -956,14 +1007,15 @@ pub fn harmonic_balance_blocks(
             let eps: Vec<f64> = vscale.iter().map(|v| v * ratio).collect();
             trial.copy_from_slice(&x);
             if let Some(r2) = good {
+                let in_band = prob.all_band.clone();
                 let base = prob.evaluate(&x, &eps, &no_stick, false);
                 for (h, i) in (0..nh).flat_map(|h| (0..n).map(move |i| (h, i))) {
-                    if prob.all_band[i] {
+                    if in_band[i] {
                         trial[2 * (h * n + i)] *= ratio / r2;
                         trial[2 * (h * n + i) + 1] *= ratio / r2;
                     }
                 }
-                if !(prob.evaluate(&trial, &eps, &no_stick, false) < base) {
+                if prob.evaluate(&trial, &eps, &no_stick, false).partial_cmp(&base) != Some(std::cmp::Ordering::Less) {
                     trial.copy_from_slice(&x);
                 }
             }
@@ -976,7 +1028,7 @@ pub fn harmonic_balance_blocks(
                 if ratio <= params.regularisation_final {
                     break;
                 }
-                ratio = ratio * params.continuation_factor;
+                ratio *= params.continuation_factor;
                 if ratio < params.regularisation_final * (1.0 + 1e-9) {
                     ratio = params.regularisation_final;
                 }
@@ -984,7 +1036,7 @@ pub fn harmonic_balance_blocks(
                 failures += 1;
                 termination = status;
                 match good {
-                    Some(g) if failures <= 6 => ratio = (g * ratio).sqrt(),
+                    Some(g) if failures <= 3 => ratio = (g * ratio).sqrt(),
                     _ => {
                         if good.is_none() {
                             x.copy_from_slice(&trial);
@@ -1001,7 +1053,8 @@ pub fn harmonic_balance_blocks(
     }
     // Final evaluation: residual, friction harmonics, stick fractions, outputs.
     let eps: Vec<f64> = vscale.iter().map(|v| v * reached).collect();
-    let stick_velocity: Vec<f64> = vscale.iter().zip(&eps).map(|(v, e)| (v * params.stick_velocity_ratio).max(*e)).collect();
+    let stick_velocity: Vec<f64> =
+        vscale.iter().zip(&eps).map(|(v, e)| (v * params.stick_velocity_ratio).max(*e)).collect();
     let unforced = x_scale == 0.0 || vmax == 0.0;
     let residual = if unforced {
         0.0
@@ -1045,8 +1098,6 @@ pub fn harmonic_balance_blocks(
     })
 }
 
-pub(crate) static CROSS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-pub(crate) static EVALS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 /// The HB residual and Jacobian in real form: unknown `2(h n + i) + {0: Re, 1: Im}`.
 struct HbProblem<'a> {
     n: usize,
@@ -1112,7 +1163,6 @@ impl<'a> HbProblem<'a> {
 
     /// Residual (and Jacobian) at `x`; returns Σ R².
     fn evaluate(&mut self, x: &[f64], eps: &[f64], stick_velocity: &[f64], want_jac: bool) -> f64 {
-        EVALS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let (n, nh) = (self.n, self.nh);
         self.phi.fill(Complex64::new(0.0, 0.0));
         for (a, &i) in self.active.iter().enumerate() {
@@ -1120,8 +1170,15 @@ impl<'a> HbProblem<'a> {
                 self.xi[h] = Complex64::new(x[2 * (h * n + i)], x[2 * (h * n + i) + 1]);
             }
             let blocks = if want_jac { Some(&mut self.dblk[a * nh * nh..(a + 1) * nh * nh]) } else { None };
-            (self.stick[i], self.all_band[i]) =
-                self.aft.harmonics(&self.xi, self.omega, self.friction[i], eps[i], stick_velocity[i], &mut self.phi_i, blocks);
+            (self.stick[i], self.all_band[i]) = self.aft.harmonics(
+                &self.xi,
+                self.omega,
+                self.friction[i],
+                eps[i],
+                stick_velocity[i],
+                &mut self.phi_i,
+                blocks,
+            );
             for h in 0..nh {
                 self.phi[h * n + i] = self.phi_i[h];
             }
@@ -1203,7 +1260,7 @@ impl<'a> HbProblem<'a> {
             x0.copy_from_slice(x);
             let mut alpha = 1.0;
             let mut accepted = false;
-            for _ in 0..40 {
+            for _ in 0..20 {
                 for ((xv, x0v), d) in x.iter_mut().zip(&x0).zip(&self.dx) {
                     *xv = x0v + alpha * d;
                 }
@@ -1284,7 +1341,8 @@ mod tests {
             let (nd, n) = (self.mass_kg.len(), self.pairs.len());
             let (k, b) = (self.k_matrix(), self.b_matrix());
             let mass = |i: usize, j: usize| if i == j { self.mass_kg[i] } else { 0.0 };
-            let dyn_stiff = Mat::<C>::from_fn(nd, nd, |i, j| C::new(k[i][j] - w * w * mass(i, j), w * self.beta_s * k[i][j]));
+            let dyn_stiff =
+                Mat::<C>::from_fn(nd, nd, |i, j| C::new(k[i][j] - w * w * mass(i, j), w * self.beta_s * k[i][j]));
             let lu = dyn_stiff.partial_piv_lu();
             let mut rhs = Mat::<C>::from_fn(nd, n + 1, |i, j| {
                 C::new(if j == 0 { if i == self.force_dof { 1.0 } else { 0.0 } } else { b[i][j - 1] }, 0.0)
@@ -1378,16 +1436,25 @@ mod tests {
         let u = a.sin() / (beta * (1.0 + a.cos()));
         let (q, e) = (f_hat / k, fr / k);
         let x0 = q * (v * v - (fr / f_hat * u).powi(2)).sqrt();
-        let x = |s: f64| e * (wn * s).cos() + beta * e * u * (wn * s).sin() - x0 * (w * s).cos() - e * u * (w * s).sin() - e;
+        let x = |s: f64| {
+            e * (wn * s).cos() + beta * e * u * (wn * s).sin() - x0 * (w * s).cos() - e * u * (w * s).sin() - e
+        };
         let xd = |s: f64| {
-            -e * wn * (wn * s).sin() + beta * e * u * wn * (wn * s).cos() + x0 * w * (w * s).sin() - e * u * w * (w * s).cos()
+            -e * wn * (wn * s).sin() + beta * e * u * wn * (wn * s).cos() + x0 * w * (w * s).sin()
+                - e * u * w * (w * s).cos()
         };
         let n = 20_000;
         let mut acc = C::new(0.0, 0.0);
         let mut vmin = f64::INFINITY;
         for j in 0..=n {
             let th = PI * j as f64 / n as f64;
-            let wgt = if j == 0 || j == n { 1.0 } else if j % 2 == 1 { 4.0 } else { 2.0 };
+            let wgt = if j == 0 || j == n {
+                1.0
+            } else if j % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             acc += C::from_polar(1.0, -th) * (wgt * x(th / w));
             if j > 0 && j < n {
                 vmin = vmin.min(xd(th / w));
@@ -1401,7 +1468,11 @@ mod tests {
         (0..4000)
             .map(|j| {
                 let th = 2.0 * PI * j as f64 / 4000.0;
-                harmonics.iter().enumerate().map(|(h, x)| (x[i] * C::from_polar(1.0, (2 * h + 1) as f64 * th)).re).sum::<f64>()
+                harmonics
+                    .iter()
+                    .enumerate()
+                    .map(|(h, x)| (x[i] * C::from_polar(1.0, (2 * h + 1) as f64 * th)).re)
+                    .sum::<f64>()
             })
             .fold(0.0, f64::max)
     }
@@ -1413,7 +1484,10 @@ mod tests {
             let (x0, x1, vmin) = den_hartog(1.0, 1.0, 1.0, fr, w);
             assert!(vmin > 0.0, "non-stop assumption violated");
             let eq = equivalent_damping(&sys, w, 1.0, &[fr], &EquivalentParams::default()).unwrap();
-            println!("β = {w}, r = {fr}: Den Hartog X0 = {x0:.6}, |X1| = {x1:.6}; equivalent damping {:.6}", eq.elongation_m[0].norm());
+            println!(
+                "β = {w}, r = {fr}: Den Hartog X0 = {x0:.6}, |X1| = {x1:.6}; equivalent damping {:.6}",
+                eq.elongation_m[0].norm()
+            );
             println!("   H   |X1| HB     err X1      peak HB     err peak   Newton  stick");
             let mut errs = vec![];
             for h in [1, 2, 3, 5, 8, 12, 20, 30] {
@@ -1487,7 +1561,8 @@ mod tests {
         let mut s = vec![0.0; nd * nd];
         for i in 0..nd {
             for j in 0..nd {
-                s[i * nd + j] = h * theta * cm(i, j) + h * h * theta * theta * k[i][j] + if i == j { sys.mass_kg[i] } else { 0.0 };
+                s[i * nd + j] =
+                    h * theta * cm(i, j) + h * h * theta * theta * k[i][j] + if i == j { sys.mass_kg[i] } else { 0.0 };
             }
         }
         let mut piv = vec![0; nd];
@@ -1499,7 +1574,8 @@ mod tests {
             lu_solve(&s, nd, &piv, &mut col);
             wmat[p] = col;
         }
-        let wd: Vec<Vec<f64>> = (0..n).map(|p| (0..n).map(|q| (0..nd).map(|i| b[i][p] * wmat[q][i]).sum()).collect()).collect();
+        let wd: Vec<Vec<f64>> =
+            (0..n).map(|p| (0..n).map(|q| (0..nd).map(|i| b[i][p] * wmat[q][i]).sum()).collect()).collect();
         let (mut x, mut v, mut lam) = (vec![0.0; nd], vec![0.0; nd], vec![0.0; n]);
         let mut rhs = vec![0.0; nd];
         let (mut d1, mut y1, mut stuck) = (vec![C::new(0.0, 0.0); n], vec![C::new(0.0, 0.0); nd], vec![0usize; n]);
@@ -1513,7 +1589,8 @@ mod tests {
                     cv += cm(i, j) * v[j];
                 }
                 let force = if i == sys.force_dof { f_hat * (w * (t + theta * h)).cos() } else { 0.0 };
-                rhs[i] = sys.mass_kg[i] * v[i] - h * (1.0 - theta) * cv - h * kx - h * h * theta * (1.0 - theta) * kv + h * force;
+                rhs[i] = sys.mass_kg[i] * v[i] - h * (1.0 - theta) * cv - h * kx - h * h * theta * (1.0 - theta) * kv
+                    + h * force;
             }
             lu_solve(&s, nd, &piv, &mut rhs);
             let ufree: Vec<f64> = (0..n).map(|p| (0..nd).map(|i| b[i][p] * rhs[i]).sum()).collect();
@@ -1548,7 +1625,8 @@ mod tests {
                 let tn = t + h;
                 let e = C::from_polar(2.0 / steps as f64, -w * tn);
                 for p in 0..n {
-                    let (dp, up): (f64, f64) = (0..nd).fold((0.0, 0.0), |a, i| (a.0 + b[i][p] * x[i], a.1 + b[i][p] * v[i]));
+                    let (dp, up): (f64, f64) =
+                        (0..nd).fold((0.0, 0.0), |a, i| (a.0 + b[i][p] * x[i], a.1 + b[i][p] * v[i]));
                     d1[p] += e * dp;
                     if up.abs() < 1e-9 {
                         stuck[p] += 1;
@@ -1570,20 +1648,36 @@ mod tests {
             let (d_ti, y_ti, stick_ti) = time_integrate(&sys, w, f_hat, &friction);
             let sol = harmonic_balance(&sys, w, f_hat, &friction, &hb_params(10)).unwrap();
             assert_eq!(sol.termination, Termination::Converged, "{label}");
-            println!("{label}: f = {friction:?}, stick TI {stick_ti:?}, HB {:?}, Newton {}", sol.stick_fraction, sol.newton_iterations);
+            println!(
+                "{label}: f = {friction:?}, stick TI {stick_ti:?}, HB {:?}, Newton {}",
+                sol.stick_fraction, sol.newton_iterations
+            );
             let eq = &sol.equivalent;
             for p in 0..2 {
                 let (a, b, e) = (sol.elongation_m[0][p].norm(), d_ti[p].norm(), eq.elongation_m[p].norm());
-                println!("  |δ{p}|: HB {a:.5e}, TI {b:.5e} ({:+.2}%), equivalent {e:.5e} ({:+.2}%)", 100.0 * (a / b - 1.0), 100.0 * (e / b - 1.0));
+                println!(
+                    "  |δ{p}|: HB {a:.5e}, TI {b:.5e} ({:+.2}%), equivalent {e:.5e} ({:+.2}%)",
+                    100.0 * (a / b - 1.0),
+                    100.0 * (e / b - 1.0)
+                );
                 assert!((a / b - 1.0).abs() < 0.03, "{label} δ{p}");
             }
             for j in 0..3 {
                 let (a, b, e) = (sol.output[0][j].norm(), y_ti[j].norm(), eq.output[j].norm());
-                println!("  |y{j}|: HB {a:.5e}, TI {b:.5e} ({:+.2}%), equivalent {e:.5e} ({:+.2}%)", 100.0 * (a / b - 1.0), 100.0 * (e / b - 1.0));
+                println!(
+                    "  |y{j}|: HB {a:.5e}, TI {b:.5e} ({:+.2}%), equivalent {e:.5e} ({:+.2}%)",
+                    100.0 * (a / b - 1.0),
+                    100.0 * (e / b - 1.0)
+                );
                 assert!((a / b - 1.0).abs() < 0.03, "{label} y{j}");
             }
             assert_eq!(stick_ti.iter().any(|s| *s > 0.05), want_stick, "{label}: time integration stick {stick_ti:?}");
-            assert_eq!(sol.stick_fraction.iter().any(|s| *s > 0.05), want_stick, "{label}: HB stick {:?}", sol.stick_fraction);
+            assert_eq!(
+                sol.stick_fraction.iter().any(|s| *s > 0.05),
+                want_stick,
+                "{label}: HB stick {:?}",
+                sol.stick_fraction
+            );
         }
     }
 
@@ -1646,9 +1740,17 @@ mod tests {
         assert!(hb.elongation_m.iter().chain(&hb.output).flatten().all(|z| *z == C::new(0.0, 0.0)));
         assert_eq!(hb.termination, Termination::Converged);
         let p = HarmonicParams::default();
-        for (w, f, fr) in [(0.0, 1.0, vec![1.0, 1.0]), (f64::NAN, 1.0, vec![1.0, 1.0]), (20.0, f64::INFINITY, vec![1.0, 1.0]), (20.0, 1.0, vec![-1.0, 1.0])] {
+        for (w, f, fr) in [
+            (0.0, 1.0, vec![1.0, 1.0]),
+            (f64::NAN, 1.0, vec![1.0, 1.0]),
+            (20.0, f64::INFINITY, vec![1.0, 1.0]),
+            (20.0, 1.0, vec![-1.0, 1.0]),
+        ] {
             assert!(matches!(harmonic_balance(&sys, w, f, &fr, &p), Err(Error::InvalidInput { .. })));
-            assert!(matches!(equivalent_damping(&sys, w, f, &fr, &EquivalentParams::default()), Err(Error::InvalidInput { .. })));
+            assert!(matches!(
+                equivalent_damping(&sys, w, f, &fr, &EquivalentParams::default()),
+                Err(Error::InvalidInput { .. })
+            ));
         }
         assert!(matches!(harmonic_balance(&sys, 20.0, 1.0, &[1.0], &p), Err(Error::DimensionMismatch { .. })));
         assert!(HarmonicParams::default().with_n_harmonics(0).is_err());
@@ -1709,24 +1811,32 @@ mod tests {
 
     // ------------------------------------------------------------------ timing
 
-    #[test]
-    #[ignore]
-    fn timing() {
-        let sys = Chain {
+    fn chain6() -> Chain {
+        Chain {
             mass_kg: vec![1.0; 6],
             stiffness_n_per_m: vec![1000.0; 6],
             beta_s: 0.002,
             force_dof: 5,
             pairs: (0..4).map(|p| (p, p + 1)).collect(),
-        };
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn timing() {
+        let sys = chain6();
         let w = 25.0;
         let blocks: Vec<LinearBlock> = (0..5).map(|h| sys.block((2 * h + 1) as f64 * w)).collect();
-        for (label, friction) in [("sliding", [0.1, 0.1, 0.1, 0.1]), ("stick-slip", [1.0, 1.5, 2.0, 1.0]), ("locked", [50.0; 4])] {
+        for (label, friction) in
+            [("sliding", [0.1, 0.1, 0.1, 0.1]), ("stick-slip", [3.0, 4.0, 5.0, 3.0]), ("locked", [50.0; 4])]
+        {
             let reps = 2000;
             let t0 = std::time::Instant::now();
             let mut it = 0;
             for _ in 0..reps {
-                it += equivalent_damping_block(&blocks[0], 6, w, 10.0, &friction, &EquivalentParams::default()).unwrap().iterations;
+                it += equivalent_damping_block(&blocks[0], 6, w, 10.0, &friction, &EquivalentParams::default())
+                    .unwrap()
+                    .iterations;
             }
             let eq_us = t0.elapsed().as_secs_f64() * 1e6 / reps as f64;
             let reps = 200;
@@ -1736,8 +1846,8 @@ mod tests {
                 last = Some(harmonic_balance_blocks(&blocks, 6, w, 10.0, &friction, &hb_params(5)).unwrap());
             }
             let hb_us = t0.elapsed().as_secs_f64() * 1e6 / reps as f64;
-            println!("evals per solve {}", EVALS.swap(0, std::sync::atomic::Ordering::Relaxed) / reps);
             let last = last.unwrap();
+            println!("reached {:.1e} residual {:.1e}", last.regularisation, last.residual);
             println!(
                 "{label:10}: equivalent {eq_us:7.2} µs ({} it), HB n=4 H=5 {hb_us:8.1} µs ({} Newton, {:?}, stick {:?})",
                 it / 2000,
@@ -1746,54 +1856,5 @@ mod tests {
                 last.stick_fraction
             );
         }
-    }
-}
-#[cfg(test)]
-mod dbg {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn dbg_locked() {
-        use faer::Mat;
-        // 1-DOF locked
-        struct S;
-        impl LinearSystem for S {
-            fn n_friction(&self) -> usize { 1 }
-            fn n_outputs(&self) -> usize { 1 }
-            fn block(&self, w: f64) -> LinearBlock {
-                let g = 1.0 / Complex64::new(1.0 - w * w, 0.01 * w);
-                LinearBlock { nl_from_force: vec![g], nl_from_nl: Mat::from_fn(1, 1, |_, _| g), out_from_force: vec![g], out_from_nl: Mat::from_fn(1, 1, |_, _| g) }
-            }
-        }
-        let sol = harmonic_balance(&S, 0.8, 1.0, &[3.0], &HarmonicParams::default()).unwrap();
-        eprintln!("{:?} {} {:?}", sol.termination, sol.newton_iterations, sol.elongation_m);
-    }
-}
-#[cfg(test)]
-mod bench_dbg {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn eval_cost() {
-        let mut aft = Aft::new(5, 144);
-        let x: Vec<Complex64> = (0..5).map(|h| Complex64::new(1e-3 / (1 + h) as f64, 2e-4)).collect();
-        let mut phi = vec![Complex64::new(0.0, 0.0); 5];
-        let mut blk = vec![[0.0; 4]; 25];
-        let t0 = std::time::Instant::now();
-        for _ in 0..10000 {
-            aft.harmonics(&x, 25.0, 1.0, 1e-6, -1.0, &mut phi, Some(&mut blk));
-        }
-        println!("cross its per call {}", CROSS.load(std::sync::atomic::Ordering::Relaxed) / 10000);
-        println!("aft {:.2} µs, bounds {}", t0.elapsed().as_secs_f64() * 1e6 / 1e4, aft.bounds.len());
-        let dim = 40;
-        let a: Vec<f64> = (0..dim * dim).map(|i| ((i * 7919) % 1000) as f64 / 1000.0 + if i % (dim + 1) == 0 { 10.0 } else { 0.0 }).collect();
-        let mut lu = a.clone();
-        let mut piv = vec![0; dim];
-        let t0 = std::time::Instant::now();
-        for _ in 0..10000 {
-            lu.copy_from_slice(&a);
-            lu_factor(&mut lu, dim, &mut piv);
-        }
-        println!("lu {:.2} µs", t0.elapsed().as_secs_f64() * 1e6 / 1e4);
     }
 }

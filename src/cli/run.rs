@@ -5,6 +5,7 @@ use super::{Failure, database_arg, open_store, provenance, runtime};
 use crate::store::{NewStudy, SampleResult, Shard, Store, StudyRow};
 use crate::study::design::Plan;
 use crate::study::model::SampleModel;
+use crate::study::spec::ModelKind;
 use crate::study::{runner, spec};
 use anyhow::Context;
 use clap::Args;
@@ -64,7 +65,25 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         let n_pending = work.len();
         let command = std::env::args().collect::<Vec<_>>().join(" ");
         let run_id = store.start_run(study.id, &provenance(), threads, &command).await.map_err(Failure::runtime)?;
-        let model = SampleModel::new(spec.quarter, spec.solver, &plan.names, &spec.outputs);
+        let model = match spec.model {
+            ModelKind::Quarter => SampleModel::new(spec.quarter, spec.solver, &plan.names, &spec.outputs),
+            ModelKind::Airframe => {
+                // Modes and reduction once per run, from the cache when the deck was seen before.
+                let clock = Instant::now();
+                let (detailed, cached) = spec.airframe.load(&spec.job_dir, true).map_err(Failure::input)?;
+                if !args.quiet {
+                    eprintln!(
+                        "airframe {}: {} modes, {} coupled modes ({} in {:.1} s)",
+                        detailed.reduction.deck.display(),
+                        detailed.reduction.modes_used(),
+                        detailed.reduction.basis.n_modes(),
+                        if cached { "cached reduction loaded" } else { "reduced" },
+                        clock.elapsed().as_secs_f64()
+                    );
+                }
+                SampleModel::airframe(std::sync::Arc::new(detailed), spec.airframe.solver, &plan.names, &spec.outputs)
+            }
+        };
         let started = Instant::now();
         let progress = Progress::new(&study.name, work.len() as u64, args.quiet);
         let (tx, rx) = tokio::sync::mpsc::unbounded_channel::<SampleResult>();
@@ -149,7 +168,7 @@ async fn find_or_create(
             spec_hash: &spec.spec_hash,
             seed: spec.seed,
             model: spec.model.name(),
-            solver: spec.solver.name(),
+            solver: spec.solver_name(),
             design: spec.design.name(),
             input_names: &plan.names,
             output_names: &spec.outputs,

@@ -139,7 +139,7 @@ pub fn detuning(data: &StudyData) -> Option<Figure> {
     if let Some(pole) = data.output("pole_hz").and_then(|p| p.into_iter().flatten().next()) {
         vertical_lines.push((pole, format!("coupled pole {pole:.2} Hz")));
     }
-    vertical_lines.push((data.spec.quarter.blade_passage_hz, format!("tuning, N/rev = {} Hz", data.spec.quarter.blade_passage_hz)));
+    vertical_lines.push((data.spec.blade_passage_hz(), format!("tuning, N/rev = {} Hz", data.spec.blade_passage_hz())));
     Some(Figure {
         title: "Detuning: response vs excitation frequency".into(),
         x_label: axis_label("excitation_hz"),

@@ -90,6 +90,8 @@ impl Design {
 pub enum ModelKind {
     /// The quarter-helicopter model (paper §3.1).
     Quarter,
+    /// The detailed NASTRAN airframe model (paper §3.2, `[airframe]` section).
+    Airframe,
 }
 
 impl ModelKind {
@@ -97,6 +99,7 @@ impl ModelKind {
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Quarter => "quarter",
+            ModelKind::Airframe => "airframe",
         }
     }
 }
@@ -107,6 +110,8 @@ struct RawJob {
     study: RawStudy,
     #[serde(default)]
     quarter: Option<QuarterModel>,
+    #[serde(default)]
+    airframe: Option<crate::airframe::spec::AirframeSpec>,
     #[serde(default)]
     parameters: BTreeMap<String, Spanned<RawParameter>>,
     #[serde(default, skip_serializing)]
@@ -238,6 +243,10 @@ pub struct StudySpec {
     pub samples_per_cell: u64,
     /// Nominal quarter-model data.
     pub quarter: QuarterModel,
+    /// Detailed-model data (`model = "airframe"`); its deck is relative to `job_dir`.
+    pub airframe: crate::airframe::spec::AirframeSpec,
+    /// Folder of the job file (relative paths in the job resolve against it).
+    pub job_dir: std::path::PathBuf,
     /// Inputs by name (sorted), each fixed, gridded or random.
     pub parameters: BTreeMap<String, Parameter>,
     /// Outputs kept, in order.
@@ -250,12 +259,40 @@ pub struct StudySpec {
     pub source_text: String,
 }
 
+impl StudySpec {
+    /// Name of the friction solver the samples use, as stored.
+    pub fn solver_name(&self) -> &'static str {
+        match (self.model, self.airframe.solver) {
+            (ModelKind::Quarter, _) => self.solver.name(),
+            (ModelKind::Airframe, crate::airframe::response::FrictionSolver::Equivalent) => "equivalent",
+            (ModelKind::Airframe, crate::airframe::response::FrictionSolver::HarmonicBalance) => "harmonic_balance",
+        }
+    }
+
+    /// Nominal N/rev of the model, Hz.
+    pub fn blade_passage_hz(&self) -> f64 {
+        match self.model {
+            ModelKind::Quarter => self.quarter.blade_passage_hz,
+            ModelKind::Airframe => f64::from(self.airframe.n_blades) * self.airframe.rotor_speed_rpm / 60.0,
+        }
+    }
+}
+
 /// Read and check a job file.
 pub fn load(path: &Path) -> Result<StudySpec, SpecError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| SpecError { file: file.clone(), line: 0, key: String::new(), message: format!("cannot read: {e}") })?;
-    parse(&file, &text)
+    let mut spec = parse(&file, &text)?;
+    if spec.model == ModelKind::Airframe {
+        // The deck is part of what the results depend on: an edited deck is a new study.
+        let fail = |message: String| SpecError { file: file.clone(), line: 0, key: "airframe.deck".into(), message };
+        let deck = spec.airframe.deck_path(&spec.job_dir).map_err(|e| fail(e.to_string()))?;
+        let hash = crate::nastran::read_deck(&deck).map_err(|e| fail(format!("{}: {e}", deck.display())))?.content_hash;
+        let combined = format!("{}|deck {hash:016x}", spec.spec_hash);
+        spec.spec_hash = Sha256::digest(combined.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+    }
+    Ok(spec)
 }
 
 /// Check job text; `file` names it in errors.
@@ -326,6 +363,8 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
         seed: raw.study.seed,
         samples_per_cell,
         quarter: raw.quarter.unwrap_or_default(),
+        airframe: raw.airframe.unwrap_or_default(),
+        job_dir: std::path::Path::new(file).parent().map(std::path::Path::to_path_buf).unwrap_or_default(),
         parameters,
         outputs,
         report,
