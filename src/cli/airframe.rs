@@ -24,10 +24,10 @@ pub struct AirframeArgs {
     #[arg(long)]
     deck: Option<PathBuf>,
     /// N/rev hub force amplitude (N).
-    #[arg(long, default_value_t = 20e3)]
+    #[arg(long, default_value_t = 20e3, allow_negative_numbers = true)]
     forcing_n: f64,
     /// Coulomb friction of each inerter (N).
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
     friction_n: f64,
     /// Rotor speed deviation from nominal (%).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
