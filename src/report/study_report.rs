@@ -15,7 +15,17 @@ use polars::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Outputs shown in the report's tables and figures, when the study stored them.
-pub const KEY_OUTPUTS: [&str; 5] = ["ratio_h1", "ratio_peak", "linear_ratio", "strut_elongation_ratio", "accel_h1_mps2"];
+pub const KEY_OUTPUTS: [&str; 9] = [
+    "ratio_h1",
+    "ratio_peak",
+    "linear_ratio",
+    "ratio_nonlinear",
+    "ratio_linear",
+    "strut_elongation_ratio",
+    "accel_h1_mps2",
+    "seat_accel_nonlinear_mps2",
+    "seat_accel_baseline_mps2",
+];
 
 /// Choices of the reader.
 #[derive(Debug, Clone, Default)]
