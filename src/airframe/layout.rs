@@ -218,7 +218,7 @@ impl Layout {
             }
             let ke = &matrices.stiffness;
             let stiffness: f64 = (0..e.len()).map(|i| (0..e.len()).map(|j| e[i] * ke[(i, j)] * e[j]).sum::<f64>()).sum();
-            if !(stiffness > 0.0) {
+            if stiffness.is_nan() || stiffness <= 0.0 {
                 return Err(fail(format!("strut element {id} has no axial stiffness")));
             }
             struts.push(Strut { element_id: id, airframe_grid, gearbox_grid, axis, length_m, axial_stiffness_n_per_m: stiffness });

@@ -154,9 +154,8 @@ impl ModalBasis {
         let n_m = self.n_modes();
         let mut h = Mat::from_fn(n_c, n_c, |i, j| Complex64::new(self.residual[i * n_c + j], 0.0));
         let w2 = omega_rad_s * omega_rad_s;
-        for r in 0..n_m {
-            let wr = self.omega_rad_s[r];
-            let g = Complex64::new(wr * wr - w2, 2.0 * zeta[r] * wr * omega_rad_s).inv();
+        for (r, (&wr, &z)) in self.omega_rad_s.iter().zip(zeta).enumerate() {
+            let g = Complex64::new(wr * wr - w2, 2.0 * z * wr * omega_rad_s).inv();
             for i in 0..n_c {
                 let gi = g * self.shapes[i * n_m + r];
                 if gi == Complex64::new(0.0, 0.0) {

@@ -104,14 +104,13 @@ pub fn cache_path(dir: &Path, deck_hash: u64, spec: &BuildSpec) -> PathBuf {
 pub fn reduction(deck_path: &Path, spec: &BuildSpec, cache_dir: Option<&Path>) -> Result<(Reduction, bool)> {
     let deck = crate::nastran::read_deck(deck_path).map_err(|e| Error::Layout { deck: deck_path.to_path_buf(), reason: e.to_string() })?;
     let cache = cache_dir.map(|d| cache_path(d, deck.content_hash, spec));
-    if let Some(path) = &cache {
-        if let Ok(text) = std::fs::read_to_string(path) {
-            if let Ok(found) = serde_json::from_str::<Reduction>(&text) {
-                if found.format_version == FORMAT_VERSION && found.deck_hash == format!("{:016x}", deck.content_hash) {
-                    return Ok((found, true));
-                }
-            }
-        }
+    if let Some(path) = &cache
+        && let Ok(text) = std::fs::read_to_string(path)
+        && let Ok(found) = serde_json::from_str::<Reduction>(&text)
+        && found.format_version == FORMAT_VERSION
+        && found.deck_hash == format!("{:016x}", deck.content_hash)
+    {
+        return Ok((found, true));
     }
     let built = build(&deck, deck_path, spec)?;
     if let Some(path) = &cache {
