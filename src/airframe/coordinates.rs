@@ -19,6 +19,7 @@
 use super::layout::Layout;
 use crate::fem::Model;
 use crate::fem::constraints::DofMap;
+use faer::Mat;
 
 /// Number of hub coordinates (3 translations, 3 rotations).
 pub const N_HUB: usize = 6;
@@ -44,7 +45,6 @@ impl Coordinates {
             let base = 6 * grid + if rotation { 3 } else { 0 };
             (0..3).filter(|&c| t[k][c] != 0.0).map(|c| (base + c, t[k][c])).collect()
         };
-        let hub_id = model.grid_ids[layout.hub_grid];
         let mut names = Vec::new();
         let mut terms = Vec::new();
         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -55,7 +55,6 @@ impl Coordinates {
             names.push(format!("hub_{axis}"));
             terms.push(basic(layout.hub_grid, k, true));
         }
-        debug_assert!(hub_id > 0 && names.len() == N_HUB);
         for s in &layout.struts {
             names.push(format!("strut_{}", s.element_id));
             let mut combination = Vec::new();
@@ -114,5 +113,22 @@ impl Coordinates {
                 row
             })
             .collect()
+    }
+
+    /// Unit generalised loads on every coordinate as columns over `n` reduced DOFs
+    /// ($C^\top$ for `rows` from [`Self::reduced_rows`]).
+    pub fn unit_loads(rows: &[Vec<(usize, f64)>], n: usize) -> Mat<f64> {
+        let mut x = Mat::<f64>::zeros(n, rows.len());
+        for (c, row) in rows.iter().enumerate() {
+            for &(r, v) in row {
+                x[(r, c)] += v;
+            }
+        }
+        x
+    }
+
+    /// The coordinates of the columns of `x` ($C X$).
+    pub fn read(rows: &[Vec<(usize, f64)>], x: &Mat<f64>) -> Mat<f64> {
+        Mat::from_fn(rows.len(), x.ncols(), |i, j| rows[i].iter().map(|&(r, v)| v * x[(r, j)]).sum())
     }
 }

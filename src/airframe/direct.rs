@@ -38,18 +38,12 @@ pub fn direct_receptances(system: &System, coordinates: &Coordinates, frequencie
     let mass = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &mass).map_err(|e| crate::fem::eigen::Error::Internal(format!("{e:?}")))?;
     let pencil = SymmetricPencil::new(system.stiffness.as_ref(), mass.as_ref(), Storage::Full)?;
     let mut factor = ShiftedSystem::new(&pencil, Par::rayon(0))?;
-    let n_c = coordinates.len();
     let mut out = Vec::with_capacity(frequencies_hz.len());
     for &f in frequencies_hz {
         factor.factorise((std::f64::consts::TAU * f).powi(2))?;
-        let mut x = Mat::<f64>::zeros(n, n_c);
-        for (c, row) in rows.iter().enumerate() {
-            for &(r, v) in row {
-                x[(r, c)] += v;
-            }
-        }
+        let mut x = Coordinates::unit_loads(&rows, n);
         factor.solve_in_place(x.as_mut());
-        out.push(Mat::from_fn(n_c, n_c, |i, j| rows[i].iter().map(|&(r, v)| v * x[(r, j)]).sum()));
+        out.push(Coordinates::read(&rows, &x));
     }
     Ok(out)
 }

@@ -520,18 +520,20 @@ pub fn equivalent_damping_block(
             let merit = work.psi(&g, &gbar, &pstar, &mut psi);
             residual = psi.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
             change = 0.0;
+            let mut snapped = false;
             for a in 0..na {
                 v[a] = g[a] * work.p[a].norm();
                 if v[a] < v_locked[a] && g[a] > 0.0 {
                     g[a] = 0.0;
                     v[a] = 0.0;
+                    snapped = true;
                 }
                 let scale = v[a].max(v_prev[a]);
                 if scale > v_locked[a] {
                     change = f64::max(change, (v[a] - v_prev[a]).abs() / scale);
                 }
             }
-            if g.iter().zip(&v).any(|(g, v)| *g == 0.0 && *v == 0.0) && !work.solve(&g, true) {
+            if snapped && !work.solve(&g, true) {
                 return Err(Error::Singular { what: "equivalent damping (iωG + diag(g))" });
             }
             v_prev.copy_from_slice(&v);

@@ -82,6 +82,16 @@ pub enum FrictionSolver {
     HarmonicBalance,
 }
 
+impl FrictionSolver {
+    /// The name used in job files and stored with studies.
+    pub fn name(self) -> &'static str {
+        match self {
+            FrictionSolver::Equivalent => "equivalent",
+            FrictionSolver::HarmonicBalance => "harmonic_balance",
+        }
+    }
+}
+
 /// A reduced deck ready to evaluate operating points.
 #[derive(Debug, Clone)]
 pub struct DetailedModel {
@@ -221,9 +231,15 @@ pub struct AirframeResponse {
     pub harmonic_balance: Option<HarmonicCheck>,
 }
 
-/// RMS over groups of three (seats) or one (struts) of phasor magnitudes.
-fn rms(values: &[Complex64]) -> f64 {
-    (values.iter().map(|v| v.norm_sqr()).sum::<f64>() / values.len().max(1) as f64).sqrt()
+/// RMS over groups of `group` phasors of the group's vector amplitude: the struts' elongation
+/// (`group` = 1) and the seats' acceleration vectors (`group` = 3, the vibration index).
+fn rms(values: &[Complex64], group: usize) -> f64 {
+    let n_groups = (values.len() / group).max(1);
+    (values.iter().map(|v| v.norm_sqr()).sum::<f64>() / n_groups as f64).sqrt()
+}
+
+fn rms_by_seat(accel: &[Complex64]) -> f64 {
+    rms(accel, 3)
 }
 
 impl DetailedModel {
@@ -303,15 +319,22 @@ impl DetailedModel {
         let strut_base: Vec<Complex64> = base.nl_from_force.iter().map(|x| x * f).collect();
         let strut_lin: Vec<Complex64> = lin.nl_from_force.iter().map(|x| x * f).collect();
 
-        let eq = equivalent_damping_block(&lin, seat_lin.len(), w, f, &friction, &self.equivalent).map_err(friction_error)?;
         let run_hb = harmonic_check || solver == FrictionSolver::HarmonicBalance;
         let hb = if run_hb {
-            let blocks = (0..self.harmonic.n_harmonics)
-                .map(|h| self.coupled((2 * h + 1) as f64 * w, &b).map(|m| self.block(&m)))
-                .collect::<Result<Vec<_>>>()?;
-            Some(harmonic_balance_blocks(&blocks, seat_lin.len(), w, f, &friction, &self.harmonic).map_err(friction_error)?)
+            // The first harmonic's block is the linear configuration's, already at hand.
+            let mut blocks = vec![lin.clone()];
+            for h in 1..self.harmonic.n_harmonics {
+                blocks.push(self.block(&self.coupled((2 * h + 1) as f64 * w, &b)?));
+            }
+            let params = HarmonicParams { equivalent: self.equivalent, ..self.harmonic };
+            Some(harmonic_balance_blocks(&blocks, seat_lin.len(), w, f, &friction, &params).map_err(friction_error)?)
         } else {
             None
+        };
+        // Harmonic balance starts from the equivalent-damping solution: reuse it.
+        let eq = match &hb {
+            Some(h) => h.equivalent.clone(),
+            None => equivalent_damping_block(&lin, seat_lin.len(), w, f, &friction, &self.equivalent).map_err(friction_error)?,
         };
         let (seat_nl, strut_nl, friction_h1, iterations, residual, converged) = match (&hb, solver) {
             (Some(h), FrictionSolver::HarmonicBalance) => (
@@ -328,7 +351,7 @@ impl DetailedModel {
         let baseline_index = rms_by_seat(&seat_base);
         let index_lin = rms_by_seat(&seat_lin);
         let index_nl = rms_by_seat(&seat_nl);
-        let elongation_base = rms(&strut_base);
+        let elongation_base = rms(&strut_base, 1);
         let harmonic_balance = hb.as_ref().map(|h| {
             let h1 = rms_by_seat(&accel(&h.output[0], 1.0));
             let all = h
@@ -344,7 +367,7 @@ impl DetailedModel {
                 seat_accel_h1_mps2: h1,
                 seat_accel_all_harmonics_mps2: all,
                 ratio_h1: h1 / baseline_index,
-                strut_elongation_ratio: rms(&h.elongation_m[0]) / elongation_base,
+                strut_elongation_ratio: rms(&h.elongation_m[0], 1) / elongation_base,
                 difference_from_equivalent: (h1 - eq_index) / eq_index.max(f64::MIN_POSITIVE),
                 stick_fraction: h.stick_fraction.iter().fold(0.0, |a: f64, &b| a.max(b)),
                 iterations: h.newton_iterations,
@@ -401,8 +424,8 @@ impl DetailedModel {
             seat_accel_nonlinear_mps2: index_nl,
             ratio_linear: index_lin / baseline_index,
             ratio_nonlinear: index_nl / baseline_index,
-            strut_elongation_ratio: rms(&strut_nl) / elongation_base,
-            strut_elongation_ratio_linear: rms(&strut_lin) / elongation_base,
+            strut_elongation_ratio: rms(&strut_nl, 1) / elongation_base,
+            strut_elongation_ratio_linear: rms(&strut_lin, 1) / elongation_base,
             iterations,
             residual,
             converged,
@@ -415,11 +438,6 @@ impl DetailedModel {
     }
 }
 
-/// Vibration index: RMS over the seats of the acceleration vector amplitude.
-fn rms_by_seat(accel: &[Complex64]) -> f64 {
-    let n_seats = (accel.len() / 3).max(1);
-    (accel.iter().map(|v| v.norm_sqr()).sum::<f64>() / n_seats as f64).sqrt()
-}
 
 fn friction_error(e: super::friction::Error) -> Error {
     Error::Parameter { name: "friction solver", value: f64::NAN, reason: e.to_string() }

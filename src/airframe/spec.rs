@@ -122,6 +122,26 @@ impl AirframeSpec {
         Ok(generated)
     }
 
+    /// What the reduction of `deck` depends on: layout (this table's, else the file beside
+    /// the deck, else the example's ids), cut-off and mass formulation.
+    pub fn build_spec(&self, deck: &Path) -> Result<BuildSpec> {
+        let layout = match &self.layout {
+            Some(l) => l.clone(),
+            None => LayoutSpec::beside(deck)?,
+        };
+        let mass = match self.mass {
+            MassSpec::Deck => MassChoice::FromDeck,
+            MassSpec::Lumped => MassChoice::Lumped,
+            MassSpec::Consistent => MassChoice::Consistent,
+        };
+        Ok(BuildSpec { layout, params: ReductionParams { cutoff_hz: self.cutoff_hz, ..ReductionParams::default() }, mass })
+    }
+
+    /// Blade count and nominal rotor speed.
+    pub fn design(&self) -> RotorDesign {
+        RotorDesign { n_blades: self.n_blades, rotor_speed_rpm: self.rotor_speed_rpm }
+    }
+
     /// Builds (or loads from the cache) the reduced model; `use_cache = false` neither reads
     /// nor writes the cache. Returns the model and whether the reduction came from the cache.
     pub fn load(&self, base: &Path, use_cache: bool) -> Result<(DetailedModel, bool)> {
@@ -129,21 +149,9 @@ impl AirframeSpec {
             return Err(Error::Parameter { name: "n_harmonics", value: self.n_harmonics as f64, reason: "must be in 1..=50".into() });
         }
         let deck = self.deck_path(base)?;
-        let layout = match &self.layout {
-            Some(l) => l.clone(),
-            None => LayoutSpec::beside(&deck)?,
-        };
-        let mass = match self.mass {
-            MassSpec::Deck => MassChoice::FromDeck,
-            MassSpec::Lumped => MassChoice::Lumped,
-            MassSpec::Consistent => MassChoice::Consistent,
-        };
-        let params = ReductionParams { cutoff_hz: self.cutoff_hz, ..ReductionParams::default() };
-        let build = BuildSpec { layout, params, mass };
-        let (reduced, cached) = reduction(&deck, &build, use_cache.then_some(self.cache_dir.as_path()))?;
+        let (reduced, cached) = reduction(&deck, &self.build_spec(&deck)?, use_cache.then_some(self.cache_dir.as_path()))?;
         let hub = HubImpedance::resolve(&self.rotor, base)?;
-        let design = RotorDesign { n_blades: self.n_blades, rotor_speed_rpm: self.rotor_speed_rpm };
-        let mut model = DetailedModel::new(reduced, design, hub, &self.damping)?;
+        let mut model = DetailedModel::new(reduced, self.design(), hub, &self.damping)?;
         model.harmonic = model.harmonic.with_n_harmonics(self.n_harmonics).map_err(|e| Error::Parameter {
             name: "n_harmonics",
             value: self.n_harmonics as f64,

@@ -55,16 +55,12 @@ pub fn truncated_basis(
         let mut factor = ShiftedSystem::new(&pencil, Par::rayon(0))?;
         factor.factorise(RESIDUAL_SHIFT_RAD2_S2)?;
         let rows = coordinates.reduced_rows(&system.dofs);
-        let mut x = Mat::<f64>::zeros(system.dofs.n_reduced(), n_c);
-        for (c, row) in rows.iter().enumerate() {
-            for &(r, v) in row {
-                x[(r, c)] += v;
-            }
-        }
+        let mut x = Coordinates::unit_loads(&rows, system.dofs.n_reduced());
         factor.solve_in_place(x.as_mut());
-        for (i, row) in rows.iter().enumerate() {
+        let full = Coordinates::read(&rows, &x);
+        for i in 0..n_c {
             for j in 0..n_c {
-                let full: f64 = row.iter().map(|&(r, v)| v * x[(r, j)]).sum();
+                let full = full[(i, j)];
                 let kept: f64 = (0..n_m).map(|r| shapes[(i, r)] * shapes[(j, r)] / (eigenvalues[r] - RESIDUAL_SHIFT_RAD2_S2)).sum();
                 residual[i * n_c + j] = full - kept;
             }

@@ -156,13 +156,8 @@ pub fn run(args: &AirframeArgs) -> Result<(), Failure> {
 
 fn validate(spec: &AirframeSpec, json: bool) -> Result<(), Failure> {
     let deck = spec.deck_path(std::path::Path::new("")).map_err(failure)?;
-    let layout = crate::airframe::layout::LayoutSpec::beside(&deck).map_err(failure)?;
-    let build = crate::airframe::reduction::BuildSpec {
-        layout,
-        params: crate::airframe::craig_bampton::ReductionParams { cutoff_hz: spec.cutoff_hz, ..Default::default() },
-        mass: crate::fem::MassChoice::FromDeck,
-    };
-    let design = crate::airframe::response::RotorDesign { n_blades: spec.n_blades, rotor_speed_rpm: spec.rotor_speed_rpm };
+    let build = spec.build_spec(&deck).map_err(failure)?;
+    let design = spec.design();
     let frequencies: Vec<f64> = VALIDATION_GRID_FRACTIONS.iter().map(|f| f * design.blade_passage_hz()).collect();
     let v = crate::airframe::validation::validate(&deck, &build, spec.rotor.mass_kg, design.blade_passage_hz(), &frequencies).map_err(failure)?;
     if json {

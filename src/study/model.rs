@@ -180,35 +180,33 @@ impl SampleModel {
 
 /// One quarter-model sample: every output of [`OUTPUT_NAMES`].
 fn evaluate_quarter(nominal: &QuarterModel, solver: Solver, get: &dyn Fn(&str) -> Option<f64>) -> Result<[f64; 15], String> {
-    {
-        let mut model = *nominal;
-        let tuned = nominal.tuned_inertance_kg().map_err(|e| e.to_string())?;
-        if let Some(k) = get("strut_stiffness_n_per_m") {
-            model.strut_stiffness_n_per_m = k;
-        }
-        if let Some(m) = get("gearbox_mass_kg") {
-            model.gearbox_mass_kg = m;
-        }
-        if let Some(m) = get("airframe_mass_kg") {
-            model.airframe_mass_kg = m;
-        }
-        let excitation_hz = match get("excitation_hz") {
-            Some(hz) => hz,
-            None => nominal.excitation_hz_at_deviation(get("rotor_speed_deviation_pct").unwrap_or(0.0)),
-        };
-        let inertance_kg = match get("inertance_kg") {
-            Some(b) => b,
-            None => tuned * (1.0 + get("inertance_detuning_pct").unwrap_or(0.0) / 100.0),
-        };
-        let point = OperatingPoint {
-            forcing_n: get("forcing_n").unwrap_or(20e3),
-            friction_n: get("friction_n").unwrap_or(500.0),
-            excitation_hz,
-            inertance_kg,
-        };
-        let case = QuarterCase::new(model, point).map_err(|e| e.to_string())?;
-        Ok(evaluate(&case, solver).map_err(|e| e.to_string())?.output_values())
+    let mut model = *nominal;
+    let tuned = nominal.tuned_inertance_kg().map_err(|e| e.to_string())?;
+    if let Some(k) = get("strut_stiffness_n_per_m") {
+        model.strut_stiffness_n_per_m = k;
     }
+    if let Some(m) = get("gearbox_mass_kg") {
+        model.gearbox_mass_kg = m;
+    }
+    if let Some(m) = get("airframe_mass_kg") {
+        model.airframe_mass_kg = m;
+    }
+    let excitation_hz = match get("excitation_hz") {
+        Some(hz) => hz,
+        None => nominal.excitation_hz_at_deviation(get("rotor_speed_deviation_pct").unwrap_or(0.0)),
+    };
+    let inertance_kg = match get("inertance_kg") {
+        Some(b) => b,
+        None => tuned * (1.0 + get("inertance_detuning_pct").unwrap_or(0.0) / 100.0),
+    };
+    let point = OperatingPoint {
+        forcing_n: get("forcing_n").unwrap_or(20e3),
+        friction_n: get("friction_n").unwrap_or(500.0),
+        excitation_hz,
+        inertance_kg,
+    };
+    let case = QuarterCase::new(model, point).map_err(|e| e.to_string())?;
+    Ok(evaluate(&case, solver).map_err(|e| e.to_string())?.output_values())
 }
 
 #[cfg(test)]

@@ -262,10 +262,9 @@ pub struct StudySpec {
 impl StudySpec {
     /// Name of the friction solver the samples use, as stored.
     pub fn solver_name(&self) -> &'static str {
-        match (self.model, self.airframe.solver) {
-            (ModelKind::Quarter, _) => self.solver.name(),
-            (ModelKind::Airframe, crate::airframe::response::FrictionSolver::Equivalent) => "equivalent",
-            (ModelKind::Airframe, crate::airframe::response::FrictionSolver::HarmonicBalance) => "harmonic_balance",
+        match self.model {
+            ModelKind::Quarter => self.solver.name(),
+            ModelKind::Airframe => self.airframe.solver.name(),
         }
     }
 
@@ -273,7 +272,7 @@ impl StudySpec {
     pub fn blade_passage_hz(&self) -> f64 {
         match self.model {
             ModelKind::Quarter => self.quarter.blade_passage_hz,
-            ModelKind::Airframe => f64::from(self.airframe.n_blades) * self.airframe.rotor_speed_rpm / 60.0,
+            ModelKind::Airframe => self.airframe.design().blade_passage_hz(),
         }
     }
 }
