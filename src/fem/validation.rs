@@ -289,7 +289,8 @@ fn framed_cylinder_deck(r: usize) -> String {
             d += &format!("CQUAD4,{e},1,{},{},{},{}\n", skin(k, j), skin(k + 1, j), skin(k + 1, j + 1), skin(k, j + 1));
         }
     }
-    let (a, i1, i2, j) = (0.02 * 0.06, 0.02 * 0.06f64.powi(3) / 12.0, 0.06 * 0.02f64.powi(3) / 12.0, 0.263 * 0.02f64.powi(3) * 0.06);
+    let (a, i1, i2, j) =
+        (0.02 * 0.06, 0.02 * 0.06f64.powi(3) / 12.0, 0.06 * 0.02f64.powi(3) / 12.0, 0.263 * 0.02f64.powi(3) * 0.06);
     d += &format!("PBAR,3,1,{a:?},{i1:?},{i2:?},{j:?}\n");
     for k in (0..=n_along).step_by(2 * r) {
         for jj in 0..n_around {
@@ -302,20 +303,23 @@ fn framed_cylinder_deck(r: usize) -> String {
     d
 }
 
-/// The coarse framed cylinder (two elements per bay, 24 around) against
-/// the 2× refined deck: the first 20 elastic modes (README "Shell formulation and benchmarks").
+/// The first 20 elastic modes (Hz) of the 4× refined deck, `framed_cylinder_deck(4)` (37 000
+/// DOF, CQUAD4 with DKMQ; `python3 tests/shells/make_shell_decks.py DIR cyl_framed_r4` then
+/// `nrev fem modes DIR/cyl_framed_r4.bdf`).
+const FRAMED_CYLINDER_R4_HZ: [f64; 20] = [
+    28.230, 28.230, 29.137, 29.137, 79.163, 79.163, 82.754, 82.754, 105.564, 105.564, 123.214, 123.214, 147.599,
+    147.599, 154.180, 154.180, 164.999, 164.999, 166.822, 166.822,
+];
+
+/// The coarse framed cylinder (two elements per bay, 24 around) against the 4× refined mesh
+/// of the same deck: +0.13 … +1.67 % (MITC4 before: +0.63 … +5.88 %; README "Shell
+/// formulation and benchmarks"); tolerance 2.5 %.
 #[test]
 fn framed_cylinder_coarse_mesh_matches_the_refined_one() {
-    let elastic = |r: usize| -> Vec<f64> {
-        let (_, res) = solve(&framed_cylinder_deck(r), Params::default(), 1e3);
-        res.frequencies_hz.into_iter().filter(|f| *f > 0.1).take(20).collect()
-    };
-    let (coarse, fine) = (elastic(1), elastic(2));
-    check("framed cylinder r1 vs r2", &coarse, &fine, FRAMED_CYLINDER_TOL);
+    let (_, res) = solve(&framed_cylinder_deck(1), Params::default(), 1e3);
+    let coarse: Vec<f64> = res.frequencies_hz.into_iter().filter(|f| *f > 0.1).take(20).collect();
+    check("framed cylinder r1 vs r4", &coarse, &FRAMED_CYLINDER_R4_HZ, 0.025);
 }
-
-/// Max |r1/r2 − 1| measured (README) times about 1.5.
-const FRAMED_CYLINDER_TOL: f64 = 1.0;
 
 #[test]
 fn solid_cantilever_chexa() {
