@@ -21,7 +21,7 @@
 //! `PARAM,COUPMASS,1` in the deck or [`Params::with_mass`] selects consistent mass.
 //!
 //! Elements: CROD/CONROD, CBAR/CBEAM (Timoshenko when K1/K2 are given, offsets, pins,
-//! I12), CQUAD4 (DKMQ + QM6 membrane), CQUADR (DKMQ + Allman membrane), CTRIA3 (DKT + CST),
+//! I12), CQUAD4 (DKMQ + QM6 membrane), CQUADR (DKMQ + QM6 with Allman rotations), CTRIA3 (DKT + CST),
 //! CTRIAR (DKT + Allman membrane), CHEXA8 (incompatible modes),
 //! CPENTA6, CTETRA4, CONM2, CELAS1/CELAS2 (PELAS).
 #![allow(non_snake_case)]

@@ -1,5 +1,5 @@
 //! CQUAD4: four-node flat shell = QM6 membrane + DKMQ plate + K6ROT drilling penalty;
-//! CQUADR: the same with Allman's drilling-rotation membrane instead of QM6 and the penalty.
+//! CQUADR: the same with Allman's drilling rotations added to the membrane instead of the penalty.
 //!
 //! **Frame.** Mean plane through the centroid $c$ with normal $n = d_{13}\times d_{24}/|\cdot|$
 //! (diagonals), local $x$ bisecting the diagonals ($\hat d_{13} - \hat d_{24}$), $y = n \times x$.
@@ -11,7 +11,11 @@
 //! **Membrane** (DOFs u, v): bilinear isoparametric with Wilson–Taylor incompatible modes
 //! $(1-\xi^2), (1-\eta^2)$ for u and v (QM6): their derivatives use the centre Jacobian
 //! scaled by $\det J_0/\det J$ so the patch test is passed; the 4 modes are condensed.
-//! In-plane bending of a rectangle is then exact. CQUADR: [`super::allman`] (u, v, θz).
+//! In-plane bending of a rectangle is then exact. CQUADR adds Allman's edge rotations
+//! ([`super::allman`], u, v, θz) and the Hughes–Brezzi penalty on ω − θz; the incompatible
+//! modes stay out of that penalty's ω, which leaves no spurious zero-energy mode (18 of 24
+//! eigenvalues positive). On the MacNeal–Harder twisted beam (warped facets) CQUAD4 with
+//! K6ROT = 100 is 3.7× too flexible, CQUADR within 0.8 % (`shell_benchmarks`).
 //!
 //! **Plate** (DOFs w, θx, θy; Reissner–Mindlin, $u = z\theta_y$, $v = -z\theta_x$): DKMQ,
 //! see [`super::dkmq`]. Its edges carry a quadratic rotation (cubic deflection in the thin
