@@ -222,6 +222,117 @@ fn simply_supported_plate_ctria3() {
     check("CTRIA3 SS plate 40x40x2 consistent", &r.frequencies_hz, &exact, 5e-3);
 }
 
+/// Leissa's clamped square plate, ν = 0.3 (Leissa, A. W. (1969), *Vibration of Plates*,
+/// NASA SP-160, Table 4.23): λ = ω a² √(ρt/D) of the first six modes.
+const LEISSA_CLAMPED: [f64; 6] = [35.985, 73.394, 73.394, 108.22, 131.58, 132.20];
+
+/// A clamped 1 m square plate, t = 0.01 m (a/t = 100: shear deformation < 0.5 %), n × n
+/// `card` (CQUAD4, CQUADR; CTRIA3: two per square), every edge grid fixed; E = 71 GPa,
+/// ν = 0.3, ρ = 2800 kg/m³.
+fn clamped_plate_deck(n: usize, card: &str) -> String {
+    let mut d = String::from("SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\n");
+    let id = |i: usize, j: usize| j * (n + 1) + i + 1;
+    for j in 0..=n {
+        for i in 0..=n {
+            let edge = i == 0 || i == n || j == 0 || j == n;
+            let ps = if edge { "123456" } else { "" };
+            d += &format!("GRID,{},,{:?},{:?},0.,,{ps}\n", id(i, j), i as f64 / n as f64, j as f64 / n as f64);
+        }
+    }
+    let mut eid = 0;
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, e) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            if card == "CTRIA3" {
+                d += &format!("CTRIA3,{},1,{a},{b},{c}\nCTRIA3,{},1,{a},{c},{e}\n", eid + 1, eid + 2);
+                eid += 2;
+            } else {
+                eid += 1;
+                d += &format!("{card},{eid},1,{a},{b},{c},{e}\n");
+            }
+        }
+    }
+    d += "PSHELL,1,1,.01,1,,1\nMAT1,1,7.1+10,,.3,2800.\nEIGRL,1,,,6\nENDDATA\n";
+    d
+}
+
+/// Coarse clamped plates against Leissa: the error of the first six modes per element, mesh
+/// and mass (README "Shell benchmarks"; tolerance a few times the error measured there).
+#[test]
+fn clamped_plate_coarse_meshes_vs_leissa() {
+    let (e, nu, rho, t): (f64, f64, f64, f64) = (71e9, 0.3, 2800.0, 0.01);
+    let d = e * t.powi(3) / (12.0 * (1.0 - nu * nu));
+    let exact: Vec<f64> = LEISSA_CLAMPED.iter().map(|l| l / (2.0 * PI) * (d / (rho * t)).sqrt()).collect();
+    for (card, n, mass, tol) in [
+        // Measured: +0.77 … +10.5 % (consistent mass converges from above).
+        ("CQUAD4", 8, MassChoice::Consistent, 0.16),
+        // −2.2 … −6.7 % (lumped: from below; MITC4 before issue 18: +0.9 … +11.3 %).
+        ("CQUAD4", 8, MassChoice::Lumped, 0.10),
+        // The same bending kernel as CQUAD4.
+        ("CQUADR", 8, MassChoice::Consistent, 0.16),
+        // +1.4 … +11.0 %.
+        ("CTRIA3", 8, MassChoice::Consistent, 0.17),
+        // −0.65 … −1.94 % (MITC4 before: +0.12 … +1.87 %).
+        ("CQUAD4", 16, MassChoice::Lumped, 0.03),
+    ] {
+        let (_, r) = solve(&clamped_plate_deck(n, card), Params::default().with_mass(mass), 1e3);
+        check(&format!("clamped plate {card} {n}x{n} {mass:?}"), &r.frequencies_hz, &exact, tol);
+    }
+}
+
+/// Free–free cylinder R = 1 m, L = 4 m, t = 2 mm (E 71 GPa, ν 0.33, ρ 2800 kg/m³), 24r × 8r
+/// CQUAD4, with CBAR ring frames (20 × 60 mm, in the skin surface) every 0.5 m: the
+/// `cyl_framed_r<r>` deck of `tests/shells/make_shell_decks.py`.
+fn framed_cylinder_deck(r: usize) -> String {
+    let (n_around, n_along) = (24 * r, 16 * r);
+    let mut d = String::from("SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\n");
+    let skin = |k: usize, j: usize| 1 + k * n_around + j % n_around;
+    for k in 0..=n_along {
+        for j in 0..n_around {
+            let phi = 2.0 * PI * j as f64 / n_around as f64;
+            let x = 4.0 * k as f64 / n_along as f64;
+            d += &format!("GRID,{},,{x:?},{:?},{:?}\n", skin(k, j), phi.sin(), phi.cos());
+        }
+    }
+    let mut e = 0;
+    for k in 0..n_along {
+        for j in 0..n_around {
+            e += 1;
+            d += &format!("CQUAD4,{e},1,{},{},{},{}\n", skin(k, j), skin(k + 1, j), skin(k + 1, j + 1), skin(k, j + 1));
+        }
+    }
+    let (a, i1, i2, j) =
+        (0.02 * 0.06, 0.02 * 0.06f64.powi(3) / 12.0, 0.06 * 0.02f64.powi(3) / 12.0, 0.263 * 0.02f64.powi(3) * 0.06);
+    d += &format!("PBAR,3,1,{a:?},{i1:?},{i2:?},{j:?}\n");
+    for k in (0..=n_along).step_by(2 * r) {
+        for jj in 0..n_around {
+            e += 1;
+            let phi = 2.0 * PI * (jj as f64 + 0.5) / n_around as f64;
+            d += &format!("CBAR,{e},3,{},{},0.,{:?},{:?}\n", skin(k, jj), skin(k, jj + 1), phi.sin(), phi.cos());
+        }
+    }
+    d += "PSHELL,1,1,.002,1,,1\nMAT1,1,7.1+10,,.33,2800.\nEIGRL,1,,,26\nENDDATA\n";
+    d
+}
+
+/// The first 20 elastic modes (Hz) of the 4× refined deck, `framed_cylinder_deck(4)` (37 000
+/// DOF, CQUAD4 with DKMQ; `python3 tests/shells/make_shell_decks.py DIR cyl_framed_r4` then
+/// `nrev fem modes DIR/cyl_framed_r4.bdf`).
+const FRAMED_CYLINDER_R4_HZ: [f64; 20] = [
+    28.230, 28.230, 29.137, 29.137, 79.163, 79.163, 82.754, 82.754, 105.564, 105.564, 123.214, 123.214, 147.599,
+    147.599, 154.180, 154.180, 164.999, 164.999, 166.822, 166.822,
+];
+
+/// The coarse framed cylinder (two elements per bay, 24 around) against the 4× refined mesh
+/// of the same deck: +0.13 … +1.67 % (MITC4 before: +0.63 … +5.88 %; README "Shell
+/// formulation and benchmarks"); tolerance 2.5 %.
+#[test]
+fn framed_cylinder_coarse_mesh_matches_the_refined_one() {
+    let (_, res) = solve(&framed_cylinder_deck(1), Params::default(), 1e3);
+    let coarse: Vec<f64> = res.frequencies_hz.into_iter().filter(|f| *f > 0.1).take(20).collect();
+    check("framed cylinder r1 vs r4", &coarse, &FRAMED_CYLINDER_R4_HZ, 0.025);
+}
+
 #[test]
 fn solid_cantilever_chexa() {
     let (model, r) = solve(HEXA, Params::default().with_mass(MassChoice::Consistent), 1e4);

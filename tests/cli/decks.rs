@@ -53,13 +53,13 @@ struct Expect {
 
 fn expectation(case: &str) -> Expect {
     let (max_error, n_compared, method) = match case {
-        // PCOMP (MAT1 plies) beside PSHELL, solids, CBEAM: 0.2-1.6 % above MSC.
+        // PCOMP (MAT1 plies) beside PSHELL, solids, CBEAM: 0.1-1.2 % above MSC.
         "pyn_mode_solid_shell_bar" => (0.02, 3, "lanczos"),
         // EIGR MGIV: every mode of 53 DOF (23 massless: 30 finite). Lanczos finds none; the
         // dense recovery all 30, 9 of them near 0 Hz (NX has 9 too). The two in-plane modes
-        // 31 % and 25 % below NX (CQUADR/CTRIAR drilling), the rest within 4.8 % but for a
-        // swapped pair at 10-14 Hz (README).
-        "pyn_trncomp12_composite" => (0.32, 20, "dense"),
+        // 14 % and 19 % above NX (CQUADR/CTRIAR Allman drilling with every θz held), modes
+        // 4-9 2-10 % above (README).
+        "pyn_trncomp12_composite" => (0.22, 20, "dense"),
         // The 1e9 kg base-drive mass and two CBUSHes: exact to 1e-5.
         "pyn_good_sine_cbush" => (1e-4, 5, "lanczos"),
         // EIGRL ND = 10 cuts inside a pair: solved since the segment edge is kept in the gap
@@ -123,9 +123,10 @@ fn r18_real_decks_read_solve_and_match_nastran() {
             assert!(notes.iter().any(|n| n.as_str().unwrap().contains("dense solve")), "{}: {d}", deck.case);
         }
         if deck.case == "pyn_trncomp12_composite" {
-            // 8 modes below 0.01 Hz on a body that has 6 rigid motions at most: reported.
+            // 9 modes below 0.01 Hz (NX has 9 too) on a body that has 6 rigid motions at most:
+            // reported.
             let notes = d["notes"].to_string();
-            assert!(notes.contains("8 zero-frequency modes") && notes.contains("mechanisms"), "{notes}");
+            assert!(notes.contains("9 zero-frequency modes") && notes.contains("mechanisms"), "{notes}");
         }
         assert_eq!(n, n_compared, "{}: ours {f:?}", deck.case);
         assert!(err <= max_error, "{}: {err} > {max_error}; ours {f:?}", deck.case);

@@ -135,16 +135,17 @@ fn r5_validation_decks_agree_with_mystran() {
             .collect();
         // Largest difference to MYSTRAN (%) the README documents per deck, and the tolerance
         // (1.3–3× that): bars identical to MYSTRAN's printed digits (the free–free bar's five
-        // rigid modes are below the 0.5 Hz cut); plates against MIN4/MIN3 (≤ 0.34 %); the
+        // rigid modes are below the 0.5 Hz cut); plates against MIN4/MIN3 (≤ 0.49 %); the
         // CHEXA bar's bending and axial modes ≤ 0.80 % and its torsion mode −5.76 % (791.6 Hz
         // vs 840.0 Hz, St-Venant 817.6 Hz: incompatible modes against MYSTRAN's 2×2×2 Gauss
         // with averaged shear strains, errors on opposite sides); the mixed deck's coarse
-        // 10×10 CQUAD4 panel +0.86 … +2.97 % in its first six modes.
+        // 10×10 CQUAD4 panel (DKMQ, converging from below with lumped mass) −0.89 … −4.44 %
+        // in its first six modes.
         let (tolerance_pct, n_compared) = match name.as_str() {
             "rod_fixed_free.bdf" | "cantilever_cbar.bdf" | "free_free_cbar.bdf" => (1e-3, mystran.len()),
             "ss_plate_cquad4.bdf" | "ss_plate_ctria3.bdf" => (1.0, mystran.len()),
             "solid_cantilever_chexa.bdf" => (2.0, mystran.len()),
-            "mixed_constrained.bdf" => (4.0, 6),
+            "mixed_constrained.bdf" => (6.0, 6),
             other => panic!("{other}: no documented agreement with MYSTRAN; add it to the README and here"),
         };
         assert!(f.len() >= n_compared.min(mystran.len()), "{name}: {} modes, MYSTRAN {}", f.len(), mystran.len());

@@ -174,9 +174,11 @@ mod tests {
         let f = square_plate_hz(16, pcomp, 0.0);
         println!("nrev {f:?}\nNavier {expect:?}");
         assert_eq!(f.len(), 3, "{f:?}");
-        // 16 × 16 lumped-mass MITC4: 0.3 % below Navier (README).
+        // 16 × 16 lumped-mass CQUAD4 (DKMQ): 0.47, 0.75, 1.04 % below Navier (README). Navier is
+        // a Kirchhoff solution; with E1/G13 = 28 transverse shear alone lowers these modes by
+        // about 0.3–0.7 % at a/T = 100, so the Mindlin element sits below it.
         for (a, b) in f.iter().zip(&expect) {
-            assert!((a / b - 1.0).abs() < 0.01, "{a} vs {b}");
+            assert!((a / b - 1.0).abs() < 0.015, "{a} vs {b}");
         }
         // THETA = 45° on every element turns the laminate into [45/-45]s written at THETA = 0;
         // A, B, D agree exactly, the transverse shear does not quite: cylindrical bending is

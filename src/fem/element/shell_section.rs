@@ -11,9 +11,9 @@
 //! Two sources:
 //! - PSHELL ([`IsotropicShell`]): $A = T D_{ps}(\text{MID1})$,
 //!   $D = \frac{12I}{T^3}\frac{T^3}{12} D_{ps}(\text{MID2})$, $H = \frac{T_S}{T} T G(\text{MID3}) I_2$.
-//!   NASTRAN reads a blank MID3 as "no transverse shear flexibility"; nrev then uses MID2's G
-//!   with the default $T_S/T = 5/6$ (Mindlin) instead of an infinite stiffness, which differs
-//!   from Kirchhoff by $O((T/L)^2)$ and keeps K well conditioned. MID4 is not modelled.
+//!   A blank MID3 is, as in NASTRAN, "no transverse shear flexibility" ($H$ absent): the
+//!   plates are then Kirchhoff plates (CQUAD4's DKMQ becomes the DKQ, CTRIA3 is the DKT
+//!   either way). MID4 is not modelled.
 //!   Mass $\rho(\text{MID1})\,T + \text{NSM}$ ($\rho$ of MID2 if MID1 is blank).
 //! - PCOMP ([`super::laminate`]): A, B, D, H of the laminate in its material axes, which the
 //!   kernel turns into its own frame ([`ShellSection::in_element_frame`]).
@@ -82,17 +82,12 @@ fn sym3(m: &Mat) -> Sym3 {
     std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
 
-fn mat3(m: &Sym3) -> Mat {
-    Mat::from_rows(&[&m[0], &m[1], &m[2]])
-}
-
 impl IsotropicShell {
     /// The section (module docs).
     pub fn section(&self) -> ShellSection {
         let t = self.thickness_m;
-        let shear = self.shear.or(self.bending).map(|m| {
-            let ratio = if self.shear.is_some() { self.shear_ratio_nd } else { 5.0 / 6.0 };
-            let h = ratio * t * m.shear_pa;
+        let shear = self.shear.map(|m| {
+            let h = self.shear_ratio_nd * t * m.shear_pa;
             [[h, 0.0], [0.0, h]]
         });
         let rho = self.membrane.or(self.bending).map_or(0.0, |m| m.density_kg_m3);
@@ -130,19 +125,33 @@ impl ShellSection {
         }
     }
 
-    /// A (N/m), if there is membrane stiffness.
-    pub(crate) fn membrane_d(&self) -> Option<Mat> {
-        self.membrane.as_ref().map(mat3)
+    /// The 6×6 matrix [A, B; B, D] over (ε⁰, κ), absent parts zero.
+    pub(crate) fn membrane_bending_d(&self) -> Mat {
+        let mut c = Mat::zeros(6, 6);
+        let blocks = [(0, 0, self.membrane), (0, 3, self.coupling), (3, 0, self.coupling), (3, 3, self.bending)];
+        for (r0, c0, block) in blocks {
+            if let Some(m) = block {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        c[(r0 + i, c0 + j)] = m[i][j];
+                    }
+                }
+            }
+        }
+        c
     }
 
-    /// D (N·m), if there is bending stiffness.
-    pub(crate) fn bending_d(&self) -> Option<Mat> {
-        self.bending.as_ref().map(mat3)
-    }
-
-    /// B (N), if membrane and bending are coupled.
-    pub(crate) fn coupling_d(&self) -> Option<Mat> {
-        self.coupling.as_ref().map(mat3)
+    /// The bending stiffness about the neutral surface, $D - B A^{-1} B$ (N·m; D when
+    /// uncoupled): what a plate kernel's shear-to-bending ratio (DKMQ's φ) must see, so that
+    /// a section offset from the grids bends as the same section at its mid-plane.
+    pub(crate) fn neutral_bending(&self) -> Option<Sym3> {
+        let d = self.bending?;
+        let (Some(b), Some(a)) = (self.coupling, self.membrane) else { return Some(d) };
+        let a = Mat::from_rows(&[&a[0], &a[1], &a[2]]);
+        let b = Mat::from_rows(&[&b[0], &b[1], &b[2]]);
+        let Some(a_inv_b) = a.solve(&b) else { return Some(d) };
+        let bab = b.matmul(&a_inv_b);
+        Some(std::array::from_fn(|i| std::array::from_fn(|j| d[i][j] - bab[(i, j)])))
     }
 
     /// H (N/m, 2×2), if there is a transverse shear term.
@@ -177,49 +186,6 @@ pub(crate) fn material_direction(axis: MaterialAxis, n: Vec3, first_side: Vec3) 
     }
 }
 
-/// `out += w · Bmᵀ C Bb`: the membrane–bending coupling block between membrane rows `bm` and
-/// curvature rows `bb` (both 3 × n).
-pub(crate) fn add_coupling(out: &mut Mat, bm: &Mat, c: &Mat, bb: &Mat, w: f64) {
-    let block = bm.transpose().matmul(&c.matmul(bb));
-    out.data_mut().iter_mut().zip(block.data()).for_each(|(o, v)| *o += w * v);
-}
-
-/// Static condensation of a membrane with `n_internal` trailing incompatible modes (`km`,
-/// square) coupled to a plate (`kp`) through `kmp` (membrane rows × plate columns): returns
-/// the condensed membrane, plate and coupling blocks.
-pub(crate) fn condense_coupled(km: &Mat, kp: &Mat, kmp: &Mat, n_internal: usize) -> (Mat, Mat, Option<Mat>) {
-    let (nm, np) = (km.rows() - n_internal, kp.rows());
-    let n = nm + np + n_internal;
-    // Order [membrane | plate | internal].
-    let at = |i: usize| if i < nm { i } else { i + np };
-    let mut full = Mat::zeros(n, n);
-    for i in 0..km.rows() {
-        for j in 0..km.rows() {
-            full[(at(i), at(j))] = km[(i, j)];
-        }
-        for j in 0..np {
-            full[(at(i), nm + j)] = kmp[(i, j)];
-            full[(nm + j, at(i))] = kmp[(i, j)];
-        }
-    }
-    for i in 0..np {
-        for j in 0..np {
-            full[(nm + i, nm + j)] = kp[(i, j)];
-        }
-    }
-    let c = full.condense_trailing(n_internal);
-    let block = |r0: usize, nr: usize, c0: usize, nc: usize| {
-        let mut b = Mat::zeros(nr, nc);
-        for i in 0..nr {
-            for j in 0..nc {
-                b[(i, j)] = c[(r0 + i, c0 + j)];
-            }
-        }
-        b
-    };
-    (block(0, nm, 0, nm), block(nm, np, nm, np), Some(block(0, nm, nm, np)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -249,11 +215,14 @@ mod tests {
     }
 
     /// An isotropic plate whose mid-plane is T/2 above the grids: PCOMP Z0 = 0 (B = A T/2,
-    /// D = A T²/3) gives the stiffness of PSHELL with ZOFFS = T/2 (a rigid offset), for CQUAD4
-    /// (B through the incompatible modes too) and CTRIA3.
+    /// D = A T²/3) gives the stiffness of PSHELL with ZOFFS = T/2 (a rigid offset) on the
+    /// states both represent exactly, for CQUAD4 (B through the incompatible modes too) and
+    /// CTRIA3; a rigid offset moves the membrane with the corner rotations (bilinear), the
+    /// coupling B with the plate's own curvature (DKMQ, DKT), which differ beyond them.
     #[test]
     fn coupling_equals_rigid_offset() {
-        use crate::fem::element::{MassFormulation, quad4::quad4, tria3::tria3};
+        use crate::fem::element::{MassFormulation, quad4::quad4, shell::Drilling, tria3::tria3};
+        const OFF: Drilling = Drilling::Penalty { k6rot: 0.0 };
         let t = 0.01;
         let mut offset = crate::fem::element::quad4::tests::alu_section(t);
         offset.z_offset_m = t / 2.0;
@@ -261,28 +230,34 @@ mod tests {
         let ply = Ply { material: PlyMaterial::isotropic(e, g, 0.3, 2700.0), thickness_m: t, angle_deg: 0.0 };
         let lam = Laminate { plies: vec![ply], lamination: Lamination::AsListed, z0_m: Some(0.0), nsm_kg_per_m2: 0.0 };
         let coupled = lam.section(MaterialAxis::FromFirstSide(0.0), 0.0).unwrap();
-        let same = |a: &Mat, b: &Mat| {
-            let scale = a.data().iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            let diff = a.data().iter().zip(b.data()).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-            assert!(diff < 1e-9 * scale, "{diff:e} of {scale:e}");
+        let kappa = 1e-3;
+        // Membrane strain plus constant curvature w = κ(x² + xy)/2 (θx = ∂w/∂y, θy = −∂w/∂x).
+        let state = |x: &[Vec3]| -> Vec<f64> {
+            x.iter()
+                .flat_map(|p| {
+                    let (px, py) = (p[0], p[1]);
+                    let w = 0.5 * kappa * (px * px + px * py);
+                    [1e-4 * px, 2e-5 * py, w, 0.5 * kappa * px, -kappa * (px + 0.5 * py), 0.0]
+                })
+                .collect()
         };
         let x = [[0.0, 0.0, 0.0], [0.3, 0.02, 0.0], [0.28, 0.25, 0.0], [-0.02, 0.2, 0.0]];
         let (a, b) = (
-            quad4(&x, &offset, 0.0, MassFormulation::Lumped).unwrap(),
-            quad4(&x, &coupled, 0.0, MassFormulation::Lumped).unwrap(),
+            quad4(&x, &offset, OFF, MassFormulation::Lumped).unwrap(),
+            quad4(&x, &coupled, OFF, MassFormulation::Lumped).unwrap(),
         );
-        same(&a.stiffness, &b.stiffness);
+        let u = state(&x);
+        let (ea, eb) = (test_util::energy(&a.stiffness, &u), test_util::energy(&b.stiffness, &u));
+        assert!((ea / eb - 1.0).abs() < 1e-9, "CQUAD4: {ea} vs {eb}");
         // CTRIA3: the CST membrane and the DKT curvatures interpolate differently, so only
         // states they both represent exactly agree: constant curvature w = κx²/2 (θy = −κx).
         let x = [x[0], x[1], x[2]];
         let (a, b) = (
-            tria3(&x, &offset, 0.0, MassFormulation::Lumped).unwrap(),
-            tria3(&x, &coupled, 0.0, MassFormulation::Lumped).unwrap(),
+            tria3(&x, &offset, OFF, MassFormulation::Lumped).unwrap(),
+            tria3(&x, &coupled, OFF, MassFormulation::Lumped).unwrap(),
         );
-        let kappa = 1e-3;
-        let u: Vec<f64> =
-            x.iter().flat_map(|p| [1e-4 * p[0], 0.0, 0.5 * kappa * p[0] * p[0], 0.0, -kappa * p[0], 0.0]).collect();
+        let u = state(&x);
         let (ea, eb) = (test_util::energy(&a.stiffness, &u), test_util::energy(&b.stiffness, &u));
-        assert!((ea / eb - 1.0).abs() < 1e-9, "{ea} vs {eb}");
+        assert!((ea / eb - 1.0).abs() < 1e-9, "CTRIA3: {ea} vs {eb}");
     }
 }
