@@ -40,7 +40,7 @@ use super::dkmq::{Dkmq, PlateRow};
 use super::shell::{Drilling, ShellSection, add_drilling};
 use super::{ElementMatrices, GeometryError, MassFormulation, apply_offsets, dcm, transform_triads};
 use crate::fem::dense::Mat;
-use crate::fem::geometry::{Vec3, cross, dot, norm, scale, sub, unit};
+use crate::numeric::vec3::{Vec3, cross, dot, norm, scale, sub, unit};
 
 /// Local axes (rows of λ), projected local corner coordinates, corner heights above the plane.
 type QuadFrame = ([Vec3; 3], [[f64; 2]; 4], [f64; 4]);

@@ -15,8 +15,8 @@ use super::shell::{Drilling, ShellSection};
 use super::shell_section::IsotropicShell;
 use super::tria3::tria3;
 use crate::fem::dense::Mat;
-use crate::fem::geometry::{Vec3, cross, norm, sub};
 use crate::fem::material::Material;
+use crate::numeric::vec3::{Vec3, cross, norm, sub};
 
 /// The shell kernels compared.
 #[derive(Debug, Clone, Copy, PartialEq)]
