@@ -264,6 +264,10 @@ fn candidates(
     Ok((candidates, perturbations))
 }
 
+/// LSFD NRMSE of the fitting FRFs above which the identification is reported as incomplete
+/// (1 % noise leaves about 0.03; a missed mode of the band 0.2 or more).
+const POOR_LSFD_NRMSE: f64 = 0.15;
+
 /// Correlate `deck` (read from `deck_path`) with the test in `test_dir`.
 ///
 /// # Errors
@@ -277,6 +281,14 @@ pub fn correlate(deck_path: &Path, deck: &Deck, test_dir: &Path, options: &Optio
     let modes = &identification.identified.modes;
     if modes.is_empty() {
         return Err(Error::Run("no test mode identified".into()));
+    }
+    if identification.identified.nrmse > POOR_LSFD_NRMSE {
+        warnings.push(format!(
+            "the identified modes leave {:.0}% (NRMSE) of the fitting FRFs unexplained: modes of the band may be \
+             missing or merged; a higher identification.max_order (now {}) may separate them",
+            100.0 * identification.identified.nrmse,
+            spec.max_order
+        ));
     }
     let band = [identification.set.frequencies_hz[0], *identification.set.frequencies_hz.last().unwrap_or(&0.0)];
     let max_hz = options.fe_band_factor * band[1];

@@ -36,9 +36,9 @@ fn r17_identifies_and_pairs_the_modes_of_an_unchanged_deck() {
         v["test_modes"].as_array().unwrap().iter().map(|m| m["frequency_hz"].as_f64().unwrap()).collect();
     eprintln!("FE modes in band {in_band:?}\ntest modes {test:?}");
     let pairs = v["pairs"].as_array().unwrap();
-    // Modes closer than the half-power bandwidth (24.65 and 24.70 Hz here, 0.2% apart at
-    // 1.2% damping) come out as one, and a mode beside an unresolved one has its shape mixed
-    // (MAC 0.93 at 25.40 Hz); every identified mode pairs within 0.2% and MAC > 0.9.
+    // Modes closer than the half-power bandwidth (24.65 and 24.66 Hz here, 0.05% apart at
+    // 1.2% damping) come out as one (MAC 0.92 with either); every identified mode pairs
+    // within 0.2% and MAC > 0.9.
     assert_eq!(pairs.len(), test.len(), "{pairs:?}");
     // Within 5% of the band's top edge (28.8 Hz of 30) the modes above the band, seen
     // only through the upper residual, leave errors up to 1%.

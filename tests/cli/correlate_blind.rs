@@ -192,7 +192,7 @@ fn r17_blind_cases_from_direct_frequency_response() {
     let nominal = std::fs::read_to_string(dir.join("deck.bdf")).unwrap();
     let modes = read_punch(&std::fs::read_to_string(dir.join("nominal.pch")).unwrap());
     let mut rng = Lcg(1717);
-    let placed = place(&modes, 23, 30.0, &[2, 3]);
+    let placed = place(&modes, 20, 3, 30.0, &[2, 3]);
     let sensors: Vec<Channel> = placed[..20]
         .iter()
         .enumerate()

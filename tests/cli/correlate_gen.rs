@@ -71,48 +71,100 @@ impl Lcg {
     }
 }
 
-/// Greedy sensor placement: the DOFs (grid, axis) with the largest residual after
-/// projecting out the DOFs already chosen, over the elastic modes below `max_hz`.
-pub fn place(modes: &Modes, n: usize, max_hz: f64, axes: &[usize]) -> Vec<(u64, usize)> {
+/// Test planning on the modes: `n_sensors` accelerometers, then `n_excitations` excitation
+/// points (the first two the fitting shakers, the rest held out), on DOFs (grid, axis) of
+/// distinct grids, over the elastic modes between 1 Hz and `max_hz`.
+///
+/// Sensors by forward D-optimal selection (effective independence, Kammer 1991): each pick
+/// maximises the determinant of the Fisher matrix $A = \Phi_s^T\Phi_s$ of the chosen rows,
+/// i.e. the row with the largest $\phi^TA^{-1}\phi$ ($A$ regularised by $10^{-8}$ of the mean
+/// row norm so that the first picks are defined). Unlike Gram–Schmidt pivoting, whose
+/// residuals vanish once as many rows as modes are chosen (the later picks are then decided by
+/// round-off), every pick keeps improving the conditioning, so the layout does not hinge on
+/// small changes of the FE modes.
+///
+/// Excitation points by the driving-point criterion: with every mode's shape scaled to unit
+/// RMS over the candidate DOFs, the two shakers are the pair that maximises the smallest
+/// $\sum_e\hat\phi_r(e)^2$ over the modes (no mode left unexcited); each further point
+/// maximises the same minimum alone.
+pub fn place(modes: &Modes, n_sensors: usize, n_excitations: usize, max_hz: f64, axes: &[usize]) -> Vec<(u64, usize)> {
     let elastic: Vec<usize> = (0..modes.eigenvalues.len())
         .filter(|&r| {
             let f = modes.eigenvalues[r].max(0.0).sqrt() / std::f64::consts::TAU;
             f > 1.0 && f < max_hz
         })
         .collect();
+    let m = elastic.len();
     let mut rows: Vec<(u64, usize, Vec<f64>)> = Vec::new();
     for (gi, &g) in modes.grids.iter().enumerate() {
         for &a in axes {
             rows.push((g, a, elastic.iter().map(|&r| modes.shapes[r][gi][a - 1]).collect()));
         }
     }
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    let mut chosen = Vec::new();
-    for _ in 0..n {
-        let residual = |v: &Vec<f64>| {
-            let mut r = v.clone();
-            for b in &basis {
-                let d: f64 = r.iter().zip(b).map(|(x, y)| x * y).sum();
-                r.iter_mut().zip(b).for_each(|(x, y)| *x -= d * y);
-            }
-            r
-        };
+    let mean_norm = rows.iter().map(|r| r.2.iter().map(|x| x * x).sum::<f64>()).sum::<f64>() / rows.len() as f64;
+    // A⁻¹, starting from (ε I)⁻¹.
+    let eps = 1e-8 * mean_norm;
+    let mut inv: Vec<Vec<f64>> =
+        (0..m).map(|i| (0..m).map(|j| if i == j { 1.0 / eps } else { 0.0 }).collect()).collect();
+    let apply = |inv: &Vec<Vec<f64>>, v: &[f64]| -> Vec<f64> {
+        inv.iter().map(|row| row.iter().zip(v).map(|(a, b)| a * b).sum()).collect()
+    };
+    let mut chosen: Vec<(u64, usize)> = Vec::new();
+    for _ in 0..n_sensors {
         let best = rows
             .iter()
             .enumerate()
             .filter(|(_, (g, _, _))| !chosen.iter().any(|(c, _)| c == g))
-            .max_by(|a, b| {
-                let na: f64 = residual(&a.1.2).iter().map(|x| x * x).sum();
-                let nb: f64 = residual(&b.1.2).iter().map(|x| x * x).sum();
-                na.total_cmp(&nb)
-            })
+            .map(|(k, (_, _, v))| (k, apply(&inv, v).iter().zip(v).map(|(a, b)| a * b).sum::<f64>()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap()
             .0;
-        let r = residual(&rows[best].2);
-        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-        basis.push(r.iter().map(|x| x / norm).collect());
+        // Sherman–Morrison: (A + φφᵀ)⁻¹ = A⁻¹ − A⁻¹φ φᵀA⁻¹ / (1 + φᵀA⁻¹φ).
+        let phi = &rows[best].2;
+        let u = apply(&inv, phi);
+        let d = 1.0 + u.iter().zip(phi).map(|(a, b)| a * b).sum::<f64>();
+        for i in 0..m {
+            for j in 0..m {
+                inv[i][j] -= u[i] * u[j] / d;
+            }
+        }
         chosen.push((rows[best].0, rows[best].1));
     }
+    // Driving points: shapes scaled to unit RMS per mode over the candidates.
+    let rms: Vec<f64> =
+        (0..m).map(|r| (rows.iter().map(|v| v.2[r] * v.2[r]).sum::<f64>() / rows.len() as f64).sqrt()).collect();
+    let free: Vec<(u64, usize, Vec<f64>)> = rows
+        .iter()
+        .filter(|(g, _, _)| !chosen.iter().any(|(c, _)| c == g))
+        .map(|(g, a, v)| (*g, *a, v.iter().zip(&rms).map(|(x, s)| (x / s).powi(2)).collect()))
+        .collect();
+    let worst = |a: &[f64], b: Option<&[f64]>| -> f64 {
+        (0..m).map(|r| a[r] + b.map_or(0.0, |b| b[r])).fold(f64::INFINITY, f64::min)
+    };
+    let mut excitations: Vec<usize> = Vec::new();
+    if n_excitations >= 2 {
+        let (mut best, mut score) = ((0, 1), f64::NEG_INFINITY);
+        for i in 0..free.len() {
+            for j in i + 1..free.len() {
+                if free[i].0 == free[j].0 {
+                    continue;
+                }
+                let s = worst(&free[i].2, Some(&free[j].2));
+                if s > score {
+                    (best, score) = ((i, j), s);
+                }
+            }
+        }
+        excitations.extend([best.0, best.1]);
+    }
+    while excitations.len() < n_excitations {
+        let next = (0..free.len())
+            .filter(|&k| !excitations.iter().any(|&e| free[e].0 == free[k].0))
+            .max_by(|&a, &b| worst(&free[a].2, None).total_cmp(&worst(&free[b].2, None)))
+            .unwrap();
+        excitations.push(next);
+    }
+    chosen.extend(excitations.iter().map(|&k| (free[k].0, free[k].1)));
     chosen
 }
 
@@ -222,7 +274,7 @@ pub fn test_toml(
     extra: &str,
 ) -> String {
     let axis = |a: usize| ["+X", "+Y", "+Z"][a - 1];
-    let mut t = format!("name = \"{name}\"\n[identification]\nband_hz = [3.0, 30.0]\nmax_order = 30\n");
+    let mut t = format!("name = \"{name}\"\n[identification]\nband_hz = [3.0, 30.0]\nmax_order = 40\n"); // max_order: the default
     for s in sensors {
         let _ = writeln!(t, "[[sensor]]\nname = \"{}\"\ngrid = {}\ndirection = \"{}\"", s.name, s.grid, axis(s.axis));
     }
@@ -237,12 +289,12 @@ pub fn test_toml(
     t
 }
 
-/// Writes a test folder for the truth modes: 20 accelerometers placed on the modes, two
-/// shakers (fit) and a third excitation point held out, 2° misalignment, 1 % noise.
+/// Writes a test folder for the truth modes: 20 accelerometers and three excitation points
+/// placed on the modes ([`place`]), two shakers (fit) and a third excitation point held out, 2° misalignment, 1 % noise.
 pub fn write_test(dir: &Path, modes: &Modes, seed: u64) -> (Vec<Channel>, Vec<Channel>) {
     std::fs::create_dir_all(dir).unwrap();
     let mut rng = Lcg(seed);
-    let placed = place(modes, 23, 30.0, &[2, 3]);
+    let placed = place(modes, 20, 3, 30.0, &[2, 3]);
     let sensors: Vec<Channel> = placed[..20]
         .iter()
         .enumerate()
