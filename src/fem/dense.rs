@@ -201,6 +201,21 @@ impl Mat {
         }
     }
 
+    /// Largest $|a_{ij} - a_{ji}|$ relative to the largest $|a_{ij}|$ (0 for a zero matrix).
+    pub fn asymmetry(&self) -> f64 {
+        let scale = self.data.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !(scale > 0.0) {
+            return 0.0;
+        }
+        let mut worst = 0.0_f64;
+        for i in 0..self.rows {
+            for j in i + 1..self.cols.min(self.rows) {
+                worst = worst.max((self[(i, j)] - self[(j, i)]).abs());
+            }
+        }
+        worst / scale
+    }
+
     /// `(A + Aᵀ)/2`, removing round-off asymmetry.
     pub fn symmetrized(mut self) -> Mat {
         for i in 0..self.rows {

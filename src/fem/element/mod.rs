@@ -24,6 +24,8 @@ pub mod rod;
 pub mod shell;
 #[cfg(test)]
 mod shell_benchmarks;
+#[cfg(test)]
+mod shell_checks;
 pub mod shell_section;
 mod solid;
 pub mod solid_quadratic;
@@ -145,11 +147,10 @@ pub(crate) fn drop_missing_midside(
         }
     }
     let tt = t.transpose();
-    ElementMatrices {
-        dofs_per_node: d,
-        stiffness: tt.matmul(&el.stiffness).matmul(&t).symmetrized(),
-        mass: tt.matmul(&el.mass).matmul(&t).symmetrized(),
-    }
+    let (k, m) = (tt.matmul(&el.stiffness).matmul(&t), tt.matmul(&el.mass).matmul(&t));
+    record_asymmetry(&k);
+    record_asymmetry(&m);
+    ElementMatrices { dofs_per_node: d, stiffness: k.symmetrized(), mass: m.symmetrized() }
 }
 
 /// Why an element's geometry cannot be used; [`crate::fem::Error::Element`] adds card and id.
@@ -176,6 +177,21 @@ pub enum GeometryError {
 /// that `u_local = λ u_basic`.
 pub fn dcm(e1: Vec3, e2: Vec3, e3: Vec3) -> Mat3 {
     [e1, e2, e3]
+}
+
+#[cfg(test)]
+thread_local! {
+    /// The largest relative asymmetry ([`Mat::asymmetry`]) of the shell matrices recorded
+    /// before their symmetrisation (tests reset and read it: `shell_checks`).
+    pub(crate) static RAW_ASYMMETRY: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+/// Records, in tests, how asymmetric an element matrix is before it is symmetrised: the
+/// symmetrisation must only remove round-off, never hide an asymmetric formulation.
+#[inline]
+pub(crate) fn record_asymmetry(_m: &Mat) {
+    #[cfg(test)]
+    RAW_ASYMMETRY.with(|c| c.set(c.get().max(_m.asymmetry())));
 }
 
 #[cfg(test)]

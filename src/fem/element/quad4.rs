@@ -207,6 +207,7 @@ pub(crate) fn quad4_with(
             nn.add_outer(&n, &n, w);
         }
     }
+    super::record_asymmetry(&k);
     let mut k = k.condense_trailing(n_modes);
     if let Drilling::Penalty { k6rot } = drilling {
         let mut omega = vec![0.0; 24];
@@ -238,6 +239,8 @@ pub(crate) fn quad4_with(
     let offsets: Vec<Vec3> = h.iter().map(|hi| scale(axes[2], section.z_offset_m - hi)).collect();
     apply_offsets(&mut k, &offsets);
     apply_offsets(&mut m, &offsets);
+    super::record_asymmetry(&k);
+    super::record_asymmetry(&m);
     Ok(ElementMatrices { dofs_per_node: 6, stiffness: k.symmetrized(), mass: m.symmetrized() })
 }
 

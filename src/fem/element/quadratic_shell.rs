@@ -84,11 +84,28 @@ pub fn quadratic_shell(
     }
     let edges: Vec<(usize, usize)> = (0..nc).map(edge).collect();
     let present: Vec<bool> = midside.iter().map(Option::is_some).collect();
+    let lump_again = mass == MassFormulation::Lumped && present.iter().any(|p| !p);
     let mut el =
         drop_missing_midside(ElementMatrices { dofs_per_node: 6, stiffness: k, mass: m }, nc, &edges, &present);
-    if mass == MassFormulation::Lumped {
-        // Blank mid-side nodes share their lumped mass with their corners.
-        el.mass = el.mass.row_sum_lumped();
+    if lump_again {
+        // Blank mid-side nodes share their lumped mass with their corners: row sums of the
+        // translation blocks, component by component (the translation blocks are the same
+        // with and without the facets' offsets and warping; a row sum over rotations too would
+        // put the offsets' translation–rotation coupling on the diagonal, negative), then the
+        // offset along the element normal.
+        let n = el.mass.rows() / 6;
+        let mut lumped = Mat::zeros(6 * n, 6 * n);
+        for a in 0..n {
+            for c in 0..3 {
+                lumped[(6 * a + c, 6 * a + c)] = (0..n).map(|b| el.mass[(6 * a + c, 6 * b + c)]).sum();
+            }
+        }
+        if section.z_offset_m != 0.0 {
+            super::apply_offsets(&mut lumped, &vec![scale(normal, section.z_offset_m); n]);
+            super::record_asymmetry(&lumped);
+            lumped = lumped.symmetrized();
+        }
+        el.mass = lumped;
     }
     Ok(el)
 }

@@ -207,6 +207,8 @@ pub fn tria3(
     let offsets = [scale(n, section.z_offset_m); 3];
     apply_offsets(&mut k, &offsets);
     apply_offsets(&mut m, &offsets);
+    super::record_asymmetry(&k);
+    super::record_asymmetry(&m);
     Ok(ElementMatrices { dofs_per_node: 6, stiffness: k.symmetrized(), mass: m.symmetrized() })
 }
 
