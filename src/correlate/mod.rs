@@ -33,6 +33,7 @@ pub mod model_update;
 pub mod plscf;
 pub mod regions;
 pub mod report;
+pub mod residual;
 pub mod run;
 pub mod stabilisation;
 pub mod synthesis;

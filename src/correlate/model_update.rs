@@ -17,12 +17,17 @@
 //! when significant.
 
 use super::changes::edit::Update;
-use super::changes::{Candidate, Context, LIBRARY, Named};
+use super::changes::Basis;
+use super::changes::{Candidate, Context, Named, LIBRARY};
 use super::contract::Role;
 use super::correlation::Pair;
+use super::fe_modes::MeasuredDof;
 use super::measured::Dataset;
+use super::residual::Residual;
 use super::synthesis::frf_nrmse;
-use super::updating::{Fitted, Perturbation, Problem, as_modal_model, fit, updated_modal_arrays};
+use super::updating::{
+    as_modal_model, fit, padded, perturbation_in, updated_modal_arrays, Fitted, Perturbation, Problem,
+};
 use std::collections::BTreeMap;
 
 /// Most changes accepted.
@@ -97,6 +102,118 @@ pub struct SynthesisBasis<'a> {
     pub datasets: &'a [Dataset],
 }
 
+/// The static correction of the candidates at grids ([`super::residual`]) and what the
+/// augmented basis is evaluated at.
+pub struct Augmenter<'a> {
+    /// Residual vectors per candidate.
+    pub residual: &'a Residual,
+    /// Nominal shapes on all grid DOFs.
+    pub shapes: faer::MatRef<'a, f64>,
+    /// Identification rows.
+    pub rows: &'a [MeasuredDof],
+    /// Sensors.
+    pub sensors: &'a [MeasuredDof],
+    /// Excitations.
+    pub excitations: &'a [MeasuredDof],
+    /// WTMASS.
+    pub wtmass: f64,
+}
+
+/// The basis of one candidate set: the nominal modes and the set's pseudo-modes.
+struct SetBasis {
+    eigenvalues: Vec<f64>,
+    at_rows: Vec<Vec<f64>>,
+    at_sensors: Vec<Vec<f64>>,
+    at_excitations: Vec<Vec<f64>>,
+    damping: Vec<f64>,
+    perturbations: Vec<Perturbation>,
+}
+
+/// The augmented basis of `set`, `None` when none of its candidates has residual vectors.
+fn set_basis(
+    aug: &Augmenter,
+    set: &[usize],
+    candidates: &[Candidate],
+    perturbations: &[Perturbation],
+    problem: &Problem,
+    basis: &SynthesisBasis,
+) -> Option<SetBasis> {
+    let a = aug.residual.augment(set)?;
+    let n0 = problem.eigenvalues.len();
+    let n = n0 + a.eigenvalues.len();
+    let extend = |nominal: &[Vec<f64>], dofs: &[MeasuredDof]| -> Vec<Vec<f64>> {
+        nominal.iter().cloned().chain(a.at(dofs)).collect()
+    };
+    let shape = |i: usize, r: usize| if r < n0 { aug.shapes[(i, r)] } else { a.shapes[(i, r - n0)] };
+    // The pseudo-modes lie above the band: the damping of the highest basis mode.
+    let top = basis.damping.last().copied().unwrap_or(0.01);
+    Some(SetBasis {
+        eigenvalues: problem.eigenvalues.iter().copied().chain(a.eigenvalues.iter().copied()).collect(),
+        at_rows: extend(problem.at_rows, aug.rows),
+        at_sensors: extend(basis.at_sensors, aug.sensors),
+        at_excitations: extend(basis.at_excitations, aug.excitations),
+        damping: basis.damping.iter().copied().chain(std::iter::repeat_n(top, a.eigenvalues.len())).collect(),
+        perturbations: set
+            .iter()
+            .map(|&i| match candidates[i].basis {
+                Basis::PointMass { .. } | Basis::PointSprings(_) => {
+                    perturbation_in(&candidates[i], None, n, &shape, aug.wtmass)
+                }
+                _ => padded(&perturbations[i], n),
+            })
+            .collect(),
+    })
+}
+
+/// Fits the candidate set `set` from `start`, on the set's augmented basis when it has one.
+fn fit_set(
+    aug: Option<&Augmenter>,
+    set: &[usize],
+    candidates: &[Candidate],
+    perturbations: &[Perturbation],
+    problem: &Problem,
+    basis: &SynthesisBasis,
+    start: &[f64],
+) -> Result<Fitted, String> {
+    match aug.and_then(|a| set_basis(a, set, candidates, perturbations, problem, basis)) {
+        Some(b) => {
+            let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*problem };
+            let parts: Vec<&Perturbation> = b.perturbations.iter().collect();
+            fit(&p, &parts, start)
+        }
+        None => {
+            let parts: Vec<&Perturbation> = set.iter().map(|&k| &perturbations[k]).collect();
+            fit(problem, &parts, start)
+        }
+    }
+}
+
+/// The scores of a fit of `set` ([`fit_set`]): RMS frequency error, mean MAC, FRF NRMSE fit
+/// and held out.
+fn score_set(
+    aug: Option<&Augmenter>,
+    set: &[usize],
+    candidates: &[Candidate],
+    perturbations: &[Perturbation],
+    problem: &Problem,
+    basis: &SynthesisBasis,
+    f: &Fitted,
+) -> (f64, f64, f64, f64) {
+    match aug.and_then(|a| set_basis(a, set, candidates, perturbations, problem, basis)) {
+        Some(b) => {
+            let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*problem };
+            let s = SynthesisBasis {
+                at_sensors: &b.at_sensors,
+                at_excitations: &b.at_excitations,
+                damping: &b.damping,
+                datasets: basis.datasets,
+            };
+            scores(&p, f, &s)
+        }
+        None => scores(problem, f, basis),
+    }
+}
+
 fn scores(problem: &Problem, f: &Fitted, basis: &SynthesisBasis) -> (f64, f64, f64, f64) {
     let pairs: Vec<Pair> = problem
         .pairs
@@ -144,7 +261,9 @@ fn change_out(c: &Candidate, u: f64, ci: [f64; 2], evidence: String) -> ChangeOu
 }
 
 /// Runs the selection. `perturbations[i]` belongs to `candidates[i]`; `noise` is ν of the
-/// held-out datasets.
+/// held-out datasets; with `aug` the candidates at grids are fitted on the basis augmented by
+/// their static correction vectors.
+#[allow(clippy::too_many_arguments)]
 pub fn select(
     ctx: &Context,
     candidates: &[Candidate],
@@ -153,6 +272,7 @@ pub fn select(
     basis: &SynthesisBasis,
     noise: f64,
     anything_off: bool,
+    aug: Option<&Augmenter>,
 ) -> Result<Selection, String> {
     let assessed: Vec<Named> = LIBRARY.iter().filter_map(|c| c.assess(ctx)).collect();
     let mut changes: Vec<ChangeOut> = Vec::new();
@@ -181,18 +301,18 @@ pub fn select(
                 if chosen.contains(&i) {
                     continue;
                 }
-                let parts: Vec<&Perturbation> =
-                    chosen.iter().chain(std::iter::once(&i)).map(|&k| &perturbations[k]).collect();
+                let set: Vec<usize> = chosen.iter().copied().chain(std::iter::once(i)).collect();
                 let mut start = if chosen.is_empty() { Vec::new() } else { current.u.clone() };
                 start.push(0.0);
-                if let Ok(f) = fit(problem, &parts, &start) {
+                if let Ok(f) = fit_set(aug, &set, candidates, perturbations, problem, basis, &start) {
                     tried.push((i, f));
                 }
             }
             tried.sort_by(|a, b| a.1.chi2.total_cmp(&b.1.chi2));
             let mut accepted = None;
             for (i, f) in tried.into_iter().take(N_OFFERED) {
-                let (rms, mm, ff, fv) = scores(problem, &f, basis);
+                let set: Vec<usize> = chosen.iter().copied().chain(std::iter::once(i)).collect();
+                let (rms, mm, ff, fv) = score_set(aug, &set, candidates, perturbations, problem, basis, &f);
                 let drop = current.chi2 - f.chi2;
                 let margin = noise;
                 let held_out_ok = !has_validation || current_validation - fv > margin;

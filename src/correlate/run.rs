@@ -1,19 +1,19 @@
 //! `nrev correlate DECK TEST`: the pipeline from the contract to the correlation result.
 
 use super::changes::edit::deck_with_include;
-use super::changes::{Basis, Candidate, Context, LIBRARY, Named, frequency_sd_hz};
+use super::changes::{frequency_sd_hz, Basis, Candidate, Context, Named, LIBRARY};
 use super::contract::{self, Role, TestSpec};
-use super::correlation::{Pair, comac, serep_cross_orthogonality};
-use super::energy::{Projections, project};
+use super::correlation::{comac, serep_cross_orthogonality, Pair};
+use super::energy::{project, Projections};
 use super::error::{Error, Result};
-use super::fe_modes::{FeModel, solve};
-use super::identify::{Identification, identify};
-use super::location::{Inputs, Location, locate};
+use super::fe_modes::{solve, FeModel};
+use super::identify::{identify, Identification};
+use super::location::{locate, Inputs, Location};
 use super::measured::{self, Dataset};
-use super::model_fit::{ModelFit, model_fit};
-use super::model_update::{ChangeOut, Selection, Step, SynthesisBasis, select, write_update};
-use super::regions::{Region, regions};
-use super::updating::{Perturbation, Problem, perturbation};
+use super::model_fit::{model_fit, ModelFit};
+use super::model_update::{select, write_update, ChangeOut, Selection, Step, SynthesisBasis};
+use super::regions::{regions, Region};
+use super::updating::{perturbation, Perturbation, Problem};
 use crate::nastran::Deck;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -359,6 +359,22 @@ pub fn correlate(deck_path: &Path, deck: &Deck, test_dir: &Path, options: &Optio
         damping: &nominal.damping,
         datasets: &datasets,
     };
+    // Static correction vectors of the candidates at grids (the local deformation under a
+    // point mass that no global mode represents).
+    let residual = super::residual::Residual::new(&fe, &candidates).map_err(Error::Run)?;
+    let measured = |points: &[contract::Point]| -> Result<Vec<super::fe_modes::MeasuredDof>> {
+        points.iter().map(|p| super::fe_modes::MeasuredDof::new(&fe.model, p.grid, p.direction)).collect()
+    };
+    let (row_dofs, sensor_dofs, excitation_dofs) =
+        (measured(&identification.rows)?, measured(&spec.sensors)?, measured(&spec.excitations)?);
+    let augmenter = super::model_update::Augmenter {
+        residual: &residual,
+        shapes: fe.modes.shapes.as_ref(),
+        rows: &row_dofs,
+        sensors: &sensor_dofs,
+        excitations: &excitation_dofs,
+        wtmass: fe.model.wtmass,
+    };
     let selection: Selection = select(
         &ctx,
         &candidates,
@@ -367,6 +383,7 @@ pub fn correlate(deck_path: &Path, deck: &Deck, test_dir: &Path, options: &Optio
         &basis,
         super::synthesis::noise_nrmse(&datasets, Role::Validation),
         !location.off_pairs.is_empty(),
+        Some(&augmenter),
     )
     .map_err(Error::Run)?;
     // The updated model, re-solved in full from the deck and the include.

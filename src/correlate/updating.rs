@@ -16,11 +16,11 @@
 //! Gauss–Newton covariance, inflated by the reduced χ² when above 1.
 
 use super::changes::{Basis, Candidate, Law};
-use super::correlation::{Pair, mac};
+use super::correlation::{mac, Pair};
 use super::synthesis::ModalModel;
 use crate::fem::eigen::dense_symmetric_definite_eigen;
-use faer::Mat;
 use faer::prelude::Solve;
+use faer::Mat;
 
 /// Floor of the relative test frequency standard deviation: the identification bias seen
 /// on an unchanged deck (0.2 %, the `r17` test).
@@ -51,28 +51,48 @@ pub fn perturbation(
     shapes: faer::MatRef<'_, f64>,
     wtmass: f64,
 ) -> Perturbation {
-    let n = shapes.ncols();
+    perturbation_in(candidate, region_projection, shapes.ncols(), &|i, r| shapes[(i, r)], wtmass)
+}
+
+/// [`perturbation`] in a basis of `n` vectors whose value at global DOF `i` of vector `r` is
+/// `shape(i, r)`; a region's projections are those of the first vectors, zero beyond them.
+pub fn perturbation_in(
+    candidate: &Candidate,
+    region_projection: Option<(&Mat<f64>, &Mat<f64>)>,
+    n: usize,
+    shape: &dyn Fn(usize, usize) -> f64,
+    wtmass: f64,
+) -> Perturbation {
     let outer = |values: &dyn Fn(usize) -> Vec<f64>| {
         let rows: Vec<Vec<f64>> = (0..n).map(values).collect();
         let k = rows.first().map_or(0, Vec::len);
         Mat::<f64>::from_fn(n, n, |i, j| (0..k).map(|c| rows[i][c] * rows[j][c]).sum())
     };
+    let pad =
+        |b: &Mat<f64>| Mat::<f64>::from_fn(n, n, |i, j| if i < b.nrows() && j < b.ncols() { b[(i, j)] } else { 0.0 });
     let (stiffness, mass) = match &candidate.basis {
-        Basis::RegionStiffness(_) => (region_projection.map(|p| p.0.clone()), None),
-        Basis::RegionMass(_) => (None, region_projection.map(|p| p.1.clone())),
+        Basis::RegionStiffness(_) => (region_projection.map(|p| pad(p.0)), None),
+        Basis::RegionMass(_) => (None, region_projection.map(|p| pad(p.1))),
         // u counts the candidate's reference mass or stiffness (its `params` report
         // u × reference): the perturbation is that of one reference.
         Basis::PointMass { grid } => {
             let g = *grid;
             let unit = faer::Scale(wtmass * candidate.reference);
-            (None, Some(unit * outer(&|r| (0..3).map(|c| shapes[(6 * g + c, r)]).collect())))
+            (None, Some(unit * outer(&|r| (0..3).map(|c| shape(6 * g + c, r)).collect())))
         }
         Basis::PointSprings(dofs) => {
             let unit = faer::Scale(candidate.reference);
-            (Some(unit * outer(&|r| dofs.iter().map(|d| d.value(|i| shapes[(i, r)])).collect())), None)
+            (Some(unit * outer(&|r| dofs.iter().map(|d| d.value(|i| shape(i, r))).collect())), None)
         }
     };
     Perturbation { stiffness, mass, law: candidate.law, bounds: candidate.bounds, prior_sd: candidate.prior_sd }
+}
+
+/// A perturbation of a smaller basis padded with zeros to `n` vectors.
+pub fn padded(p: &Perturbation, n: usize) -> Perturbation {
+    let pad =
+        |b: &Mat<f64>| Mat::<f64>::from_fn(n, n, |i, j| if i < b.nrows() && j < b.ncols() { b[(i, j)] } else { 0.0 });
+    Perturbation { stiffness: p.stiffness.as_ref().map(pad), mass: p.mass.as_ref().map(pad), ..p.clone() }
 }
 
 /// The data the parameters are fitted to.
