@@ -16,9 +16,9 @@
 //! dependence are assessed on the test data ([`super::changes::Change::assess`]) and listed
 //! when significant.
 
-use super::changes::edit::Update;
 use super::changes::Basis;
-use super::changes::{Candidate, Context, Named, LIBRARY};
+use super::changes::edit::Update;
+use super::changes::{Candidate, Context, LIBRARY, Named};
 use super::contract::Role;
 use super::correlation::Pair;
 use super::fe_modes::MeasuredDof;
@@ -26,7 +26,7 @@ use super::measured::Dataset;
 use super::residual::Residual;
 use super::synthesis::frf_nrmse;
 use super::updating::{
-    as_modal_model, fit, padded, perturbation_in, updated_modal_arrays, Fitted, Perturbation, Problem,
+    Fitted, Perturbation, Problem, as_modal_model, fit, padded, perturbation_in, updated_modal_arrays,
 };
 use std::collections::BTreeMap;
 

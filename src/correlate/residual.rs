@@ -13,7 +13,7 @@
 
 use super::changes::{Basis, Candidate};
 use super::fe_modes::{FeModel, MeasuredDof};
-use crate::fem::eigen::{dense_symmetric_definite_eigen, ShiftedSystem, Storage, SymmetricPencil};
+use crate::fem::eigen::{ShiftedSystem, Storage, SymmetricPencil, dense_symmetric_definite_eigen};
 use faer::{Mat, Par};
 
 /// Shift of the static solve: $-(2\pi\cdot 1\,\mathrm{Hz})^2$.
@@ -173,5 +173,88 @@ impl Residual {
             row += p.global.ncols();
         }
         Some(Augmentation { eigenvalues: mu, shapes })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::correlate::changes::{LIBRARY, Law};
+    use crate::correlate::updating::{perturbation, perturbation_in, reduced};
+    use crate::fem::{Params, assemble, modes_of, resolve};
+
+    /// A 60 kg mass on the tail-boom skin of the 1 000-grid example airframe: the modes of the
+    /// deck with the CONM2, solved in full, against the reduced models on the nominal modes
+    /// to 25 Hz alone and augmented by the grid's static correction vectors. The augmented
+    /// model is a Rayleigh–Ritz one (its frequencies bound the exact ones from above, none
+    /// above the modal-only ones) and at least 4 times closer in RMS.
+    #[test]
+    fn static_correction_vectors_capture_a_point_mass_on_the_skin() {
+        let mut text = Vec::new();
+        crate::fem::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        let nominal = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
+        let model = resolve(&nominal, &Params::default()).unwrap();
+        // The highest grid near x = 10 m (the boom skin).
+        let g = (0..model.grid_ids.len())
+            .filter(|&g| model.grid_ids[g] >= 1001 && (model.positions_m[g][0] - 10.0).abs() < 0.3)
+            .max_by(|&a, &b| model.positions_m[a][2].total_cmp(&model.positions_m[b][2]))
+            .unwrap();
+        let id = model.grid_ids[g];
+        let system = assemble(&model).unwrap();
+        let request = crate::fem::ModeRequest::below_hz(25.0);
+        let modes = modes_of(&model, &system, &request, &Default::default(), model.reference_point_m).unwrap();
+        let truth_text = text.replacen("ENDDATA", &format!("CONM2   90001   {id:<8}        60.\nENDDATA"), 1);
+        let truth = crate::nastran::parse_deck_str(&truth_text, "truth.bdf").unwrap();
+        let tm = resolve(&truth, &Params::default()).unwrap();
+        let ts = assemble(&tm).unwrap();
+        let exact =
+            modes_of(&tm, &ts, &crate::fem::ModeRequest::below_hz(40.0), &Default::default(), tm.reference_point_m)
+                .unwrap()
+                .eigenvalues_rad2_s2;
+        let wtmass = model.wtmass;
+        let candidate = Candidate {
+            change: LIBRARY[2],
+            place: format!("grid {id}"),
+            ids: vec![id],
+            mass_ids: Vec::new(),
+            basis: Basis::PointMass { grid: g },
+            law: Law::Linear,
+            bounds: [0.0, 10.0],
+            prior_sd: 1.0,
+            reference: 60.0 / wtmass,
+        };
+        let fe = FeModel { model, system, modes, source: "solved" };
+        let lambda = fe.modes.eigenvalues_rad2_s2.clone();
+        let n0 = lambda.len();
+        let modal = reduced(&lambda, &[&perturbation(&candidate, None, fe.modes.shapes.as_ref(), wtmass)], &[1.0], &[])
+            .unwrap()
+            .eigenvalues;
+        let residual = Residual::new(&fe, std::slice::from_ref(&candidate)).unwrap();
+        let a = residual.augment(&[0]).unwrap();
+        assert_eq!(a.eigenvalues.len(), 3);
+        let shape = |i: usize, r: usize| if r < n0 { fe.modes.shapes[(i, r)] } else { a.shapes[(i, r - n0)] };
+        let eig: Vec<f64> = lambda.iter().chain(&a.eigenvalues).copied().collect();
+        let part = perturbation_in(&candidate, None, eig.len(), &shape, wtmass);
+        let augmented = reduced(&eig, &[&part], &[1.0], &[]).unwrap().eigenvalues;
+        // The elastic modes of the band (above 1 Hz, below 25 Hz).
+        let elastic: Vec<usize> =
+            (0..n0).filter(|&j| exact[j] > (std::f64::consts::TAU).powi(2) && lambda[j] < lambda[n0 - 1]).collect();
+        let hz = |l: f64| l.max(0.0).sqrt() / std::f64::consts::TAU;
+        let (mut e_modal, mut e_aug) = (0.0, 0.0);
+        for &j in &elastic {
+            let (fx, fm, fa) = (hz(exact[j]), hz(modal[j]), hz(augmented[j]));
+            assert!(fa >= fx * (1.0 - 1e-6), "mode {j}: augmented {fa} Hz below the exact {fx} Hz");
+            assert!(fa <= fm * (1.0 + 1e-9), "mode {j}: augmented {fa} Hz above the modal-only {fm} Hz");
+            e_modal += ((fm - fx) / fx).powi(2);
+            e_aug += ((fa - fx) / fx).powi(2);
+        }
+        let n = elastic.len() as f64;
+        let (e_modal, e_aug) = ((e_modal / n).sqrt(), (e_aug / n).sqrt());
+        eprintln!(
+            "{} elastic modes: frequency RMS error modal-only {e_modal:.2e}, augmented {e_aug:.2e}",
+            elastic.len()
+        );
+        assert!(e_aug < 0.25 * e_modal, "modal-only {e_modal:.2e}, augmented {e_aug:.2e}");
     }
 }

@@ -1,19 +1,19 @@
 //! `nrev correlate DECK TEST`: the pipeline from the contract to the correlation result.
 
 use super::changes::edit::deck_with_include;
-use super::changes::{frequency_sd_hz, Basis, Candidate, Context, Named, LIBRARY};
+use super::changes::{Basis, Candidate, Context, LIBRARY, Named, frequency_sd_hz};
 use super::contract::{self, Role, TestSpec};
-use super::correlation::{comac, serep_cross_orthogonality, Pair};
-use super::energy::{project, Projections};
+use super::correlation::{Pair, comac, serep_cross_orthogonality};
+use super::energy::{Projections, project};
 use super::error::{Error, Result};
-use super::fe_modes::{solve, FeModel};
-use super::identify::{identify, Identification};
-use super::location::{locate, Inputs, Location};
+use super::fe_modes::{FeModel, solve};
+use super::identify::{Identification, identify};
+use super::location::{Inputs, Location, locate};
 use super::measured::{self, Dataset};
-use super::model_fit::{model_fit, ModelFit};
-use super::model_update::{select, write_update, ChangeOut, Selection, Step, SynthesisBasis};
-use super::regions::{regions, Region};
-use super::updating::{perturbation, Perturbation, Problem};
+use super::model_fit::{ModelFit, model_fit};
+use super::model_update::{ChangeOut, Selection, Step, SynthesisBasis, select, write_update};
+use super::regions::{Region, regions};
+use super::updating::{Perturbation, Problem, perturbation};
 use crate::nastran::Deck;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -16,11 +16,11 @@
 //! Gauss–Newton covariance, inflated by the reduced χ² when above 1.
 
 use super::changes::{Basis, Candidate, Law};
-use super::correlation::{mac, Pair};
+use super::correlation::{Pair, mac};
 use super::synthesis::ModalModel;
 use crate::fem::eigen::dense_symmetric_definite_eigen;
-use faer::prelude::Solve;
 use faer::Mat;
+use faer::prelude::Solve;
 
 /// Floor of the relative test frequency standard deviation: the identification bias seen
 /// on an unchanged deck (0.2 %, the `r17` test).
