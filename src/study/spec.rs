@@ -511,7 +511,11 @@ fn interpret(raw: &RawParameter) -> Result<Parameter, String> {
 const MAX_LINSPACE: u64 = 1_000_000;
 
 fn finite(v: f64, what: &str) -> Result<f64, String> {
-    if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite, got {v}")) }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{what} must be finite, got {v}"))
+    }
 }
 
 /// 1-based line of a byte offset.
@@ -596,6 +600,47 @@ mod tests {
             assert!(check_study_name(fine).is_ok(), "{fine}");
         }
     }
+
+    /// The hash is a study's identity in existing databases (`nrev run` resumes a study only
+    /// when it matches): these values were computed before the model registry (issue 16)
+    /// and must never change.
+    #[test]
+    fn spec_hashes_of_the_shipped_jobs_are_pinned() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("jobs");
+        let mut got = Vec::new();
+        for (file, _) in PINNED_HASHES {
+            got.push((file.to_string(), load(&root.join(file)).unwrap().spec_hash));
+        }
+        let variants = [
+            ("JOB", JOB.to_string()),
+            ("JOB+quarter", format!("{JOB}[quarter]\nstrut_stiffness_n_per_m = 90e6\n")),
+            (
+                "JOB+solver+outputs",
+                JOB.replace("seed = 1\n", "seed = 1\nsolver = \"equivalent\"\noutputs = [\"ratio_h1\", \"pole_hz\"]\n"),
+            ),
+            ("JOB+airframe", format!("{JOB}[airframe]\ncutoff_hz = 40.0\n")),
+        ];
+        for (name, text) in variants {
+            got.push((name.to_string(), parse("job.toml", &text).unwrap().spec_hash));
+        }
+        let pinned: Vec<(String, String)> =
+            PINNED_HASHES.iter().chain(PINNED_VARIANTS).map(|(a, b)| (a.to_string(), b.to_string())).collect();
+        assert_eq!(got, pinned);
+    }
+
+    const PINNED_HASHES: &[(&str, &str)] = &[
+        ("paper_fig13.toml", "52699ca39670d657035043f5289910c7babfc0b7b202f3fe314f6297be548dfa"),
+        ("detuning.toml", "3a541efef5fe576bd59caa4e5e73a7e80fc207e4938144bf42c8079708589fe3"),
+        ("robustness_mc.toml", "25a6cd1dafc7f3f9001a8bc2082eac0331da248e3949ca2aac9e9e2e9d464b37"),
+        ("robustness_sobol.toml", "5f68391f4f498762a478d642fff486567cd695e0436bccfeeba724ba00d1fe52"),
+        ("airframe_robustness.toml", "be82ebeab0f3d5c408e6874f50795ce49d37eb71ec53c54f9626ffff1d83df15"),
+    ];
+    const PINNED_VARIANTS: &[(&str, &str)] = &[
+        ("JOB", "df972dc1906defdbb9791011ddde64a8d5ce78cb12855b4d52a2a115e820d04b"),
+        ("JOB+quarter", "9d9ad315d628b1c7f9a01414bd9c406dbe1aeb2a78fce4909eea167441f62a12"),
+        ("JOB+solver+outputs", "9cce591a8a4446d78b519ed084d0fb483f7dc6a58d364db7296f0525a5c6ba09"),
+        ("JOB+airframe", "2e82c8f957fc9fd6a4f58e80ab536fd2f043c8541e2594a30ba51f3960e53512"),
+    ];
 
     proptest! {
         /// Mangled job files never panic the reader; errors always carry a line.
