@@ -17,7 +17,8 @@ fn main() -> anyhow::Result<()> {
     runtime.block_on(async {
         let mut store = Store::open(&dir.path().join("bench.sqlite")).await?;
         let inputs: Vec<String> = ["forcing_n", "friction_n", "rotor_speed_deviation_pct"].map(String::from).to_vec();
-        let outputs: Vec<String> = nrev::physics::response::OUTPUT_NAMES.map(String::from).to_vec();
+        let quarter = nrev::study::models::info("quarter").expect("registered");
+        let outputs: Vec<String> = quarter.outputs.iter().map(|o| o.name.to_string()).collect();
         let provenance =
             Provenance { nrev_version: "bench".into(), git_revision: None, git_dirty: None, host: "bench".into() };
         let study = NewStudy {

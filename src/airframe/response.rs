@@ -19,7 +19,7 @@ use super::coordinates::N_HUB;
 use super::coupling::couple;
 use super::error::{Error, Result};
 use super::friction::{
-    EquivalentParams, HarmonicParams, LinearBlock, Termination, equivalent_damping_block, harmonic_balance_blocks,
+    equivalent_damping_block, harmonic_balance_blocks, EquivalentParams, HarmonicParams, LinearBlock, Termination,
 };
 use super::hub::HubImpedance;
 use super::modal_basis::ModalDamping;
@@ -67,7 +67,13 @@ pub struct AirframeOperatingPoint {
 
 impl Default for AirframeOperatingPoint {
     fn default() -> Self {
-        Self { forcing_n: 20e3, friction_n: 500.0, rotor_speed_deviation_pct: 0.0, inertance_detuning_pct: 0.0 }
+        use crate::physics::quarter::{DEFAULT_FORCING_N, DEFAULT_FRICTION_N};
+        Self {
+            forcing_n: DEFAULT_FORCING_N,
+            friction_n: DEFAULT_FRICTION_N,
+            rotor_speed_deviation_pct: 0.0,
+            inertance_detuning_pct: 0.0,
+        }
     }
 }
 
@@ -318,7 +324,11 @@ impl DetailedModel {
         harmonic_check: bool,
     ) -> Result<AirframeResponse> {
         let check = |name: &'static str, value: f64, ok: bool, reason: &str| {
-            if ok && value.is_finite() { Ok(()) } else { Err(Error::Parameter { name, value, reason: reason.into() }) }
+            if ok && value.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::Parameter { name, value, reason: reason.into() })
+            }
         };
         check("forcing_n", point.forcing_n, point.forcing_n > 0.0, "the hub force must be > 0")?;
         check("friction_n", point.friction_n, point.friction_n >= 0.0, "friction must be >= 0")?;

@@ -2,9 +2,9 @@
 //! the accuracy of its reduction against the direct full-FE response (`--validate`).
 
 use super::Failure;
-use crate::airframe::Error;
 use crate::airframe::response::{AirframeOperatingPoint, FrictionSolver};
 use crate::airframe::spec::AirframeSpec;
+use crate::airframe::Error;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -29,10 +29,10 @@ pub struct AirframeArgs {
     #[arg(long, value_name = "FILE")]
     include: Vec<PathBuf>,
     /// N/rev hub force amplitude (N).
-    #[arg(long, default_value_t = 20e3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::physics::quarter::DEFAULT_FORCING_N, allow_negative_numbers = true)]
     forcing_n: f64,
     /// Coulomb friction of each inerter (N).
-    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::physics::quarter::DEFAULT_FRICTION_N, allow_negative_numbers = true)]
     friction_n: f64,
     /// Rotor speed deviation from nominal (%).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]

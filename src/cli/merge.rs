@@ -4,10 +4,10 @@
 //! the stored job, which the spec hash pins), then each shard's results are copied in;
 //! merging twice is harmless. Shards of another specification are refused.
 
-use super::{Failure, open_store, provenance, runtime};
+use super::{open_store, provenance, runtime, Failure};
 use crate::store::{NewStudy, Store, StudyRow};
 use crate::study::design::Plan;
-use crate::study::spec;
+use crate::study::job;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -98,7 +98,7 @@ async fn merge_study(target: &mut Store, shard_study: &StudyRow) -> anyhow::Resu
 
 /// Create `like` in the target as a whole study with every sample of its plan.
 async fn create_whole(target: &mut Store, like: &StudyRow) -> anyhow::Result<StudyRow> {
-    let spec = spec::parse(&format!("stored job of study {}", like.name), &like.spec_toml)?;
+    let spec = job::parse(&format!("stored job of study {}", like.name), &like.spec_toml)?;
     if spec.spec_hash != like.spec_hash {
         anyhow::bail!(
             "study `{}`: its stored job no longer hashes to its spec hash (written by another nrev version?)",

@@ -1,9 +1,11 @@
 //! `nrev quarter`: one operating point of the quarter-helicopter model.
 
 use super::Failure;
+use crate::physics::quarter::{
+    QuarterCase, QuarterModel, QuarterOperatingPoint, DEFAULT_FORCING_N, DEFAULT_FRICTION_N,
+};
+use crate::physics::response::{evaluate, QuarterResponse, Solver};
 use crate::physics::Error;
-use crate::physics::quarter::{QuarterCase, QuarterModel, QuarterOperatingPoint};
-use crate::physics::response::{QuarterResponse, Solver, evaluate};
 use clap::{Args, ValueEnum};
 
 /// Arguments of `nrev quarter`.
@@ -11,10 +13,10 @@ use clap::{Args, ValueEnum};
 #[command(allow_negative_numbers = true)]
 pub struct QuarterArgs {
     /// Hub force amplitude f_g (N); a quarter acts on the model.
-    #[arg(long, default_value_t = 20_000.0)]
+    #[arg(long, default_value_t = DEFAULT_FORCING_N)]
     forcing_n: f64,
     /// Coulomb friction of the inerter f_f (N).
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, default_value_t = DEFAULT_FRICTION_N)]
     friction_n: f64,
     /// Excitation frequency (Hz) [default: 20, the N/rev of Table 1].
     #[arg(long, conflicts_with = "rotor_speed_deviation_pct")]

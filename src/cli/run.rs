@@ -1,12 +1,11 @@
 //! `nrev run JOB.toml`: create or resume a study, evaluate its pending samples in
 //! parallel, store every result, print a summary.
 
-use super::{Failure, database_arg, open_store, provenance, runtime};
+use super::{database_arg, open_store, provenance, runtime, Failure};
 use crate::store::{NewStudy, SampleResult, Shard, Store, StudyRow};
 use crate::study::design::Plan;
-use crate::study::model::SampleModel;
-use crate::study::spec::ModelKind;
-use crate::study::{runner, spec};
+use crate::study::models::SampleModel;
+use crate::study::{job, runner};
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -40,7 +39,7 @@ const BATCH_WAIT: Duration = Duration::from_millis(200);
 /// Run `nrev run`. Exit code 3 when the study has failed samples.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(|e| Failure::input(anyhow::anyhow!(e)))?;
-    let spec = spec::load(&args.job).map_err(Failure::input)?;
+    let spec = job::load(&args.job).map_err(Failure::input)?;
     let plan = Plan::new(&spec).map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.job.display())))?;
     let threads = match args.threads {
         Some(0) => return Err(Failure::input(anyhow::anyhow!("--threads must be at least 1"))),
@@ -65,25 +64,13 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         let n_pending = work.len();
         let command = std::env::args().collect::<Vec<_>>().join(" ");
         let run_id = store.start_run(study.id, &provenance(), threads, &command).await.map_err(Failure::runtime)?;
-        let model = match spec.model {
-            ModelKind::Quarter => SampleModel::new(spec.quarter, spec.solver, &plan.names, &spec.outputs),
-            ModelKind::Airframe => {
-                // Modes and reduction once per run, from the cache when the deck was seen before.
-                let clock = Instant::now();
-                let (detailed, cached) = spec.airframe.load(&spec.job_dir, true).map_err(Failure::input)?;
-                if !args.quiet {
-                    eprintln!(
-                        "airframe {}: {} modes, {} coupled modes ({} in {:.1} s)",
-                        detailed.reduction.deck.display(),
-                        detailed.reduction.modes_used(),
-                        detailed.reduction.basis.n_modes(),
-                        if cached { "cached reduction loaded" } else { "reduced" },
-                        clock.elapsed().as_secs_f64()
-                    );
-                }
-                SampleModel::airframe(std::sync::Arc::new(detailed), spec.airframe.solver, &plan.names, &spec.outputs)
-            }
-        };
+        // One-time work of the model (an airframe deck's reduction, from the cache when
+        // the deck was seen before).
+        let prepared = spec.model.prepare(&spec.job_dir).map_err(Failure::input)?;
+        if let Some(note) = prepared.note.filter(|_| !args.quiet) {
+            eprintln!("{note}");
+        }
+        let model = SampleModel::new(&spec.model, prepared.evaluator, &plan.names, &spec.outputs);
         let started = Instant::now();
         let progress = Progress::new(&study.name, work.len() as u64, args.quiet);
         let (tx, rx) = tokio::sync::mpsc::unbounded_channel::<SampleResult>();
@@ -131,7 +118,7 @@ fn finish(name: &str, failed: u64) -> Result<(), Failure> {
 
 async fn find_or_create(
     store: &mut Store,
-    spec: &spec::StudySpec,
+    spec: &job::StudySpec,
     plan: &Plan,
     shard: Option<Shard>,
     db: &std::path::Path,
@@ -166,7 +153,7 @@ async fn find_or_create(
             spec_toml: &spec.source_text,
             spec_hash: &spec.spec_hash,
             seed: spec.seed,
-            model: spec.model.name(),
+            model: spec.model_info().name,
             solver: spec.solver_name(),
             design: spec.design.name(),
             input_names: &plan.names,

@@ -7,8 +7,8 @@
 //! `submission.json` (what `status` reads).
 
 use super::script::{refuse_control, sbatch_value, shell_quote};
-use super::{Failure, open_existing, runtime};
-use crate::study::spec;
+use super::{open_existing, runtime, Failure};
+use crate::study::job;
 use clap::{Args, Subcommand};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -188,7 +188,7 @@ fn scripts(
 }
 
 fn submit(args: &SubmitArgs) -> Result<(), Failure> {
-    let spec = spec::load(&args.job).map_err(Failure::input)?;
+    let spec = job::load(&args.job).map_err(Failure::input)?;
     if !(1..=MAX_SHARDS).contains(&args.shards) {
         return Err(Failure::input(anyhow::anyhow!("--shards must be between 1 and {MAX_SHARDS}")));
     }

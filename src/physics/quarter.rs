@@ -47,13 +47,19 @@
 //!
 //! Source: Tamer et al., roller-screw inerter paper (shared/seed), Eq. (6)–(9), Table 1.
 
-use super::error::{Error, Result, non_negative, positive};
+use super::error::{non_negative, positive, Error, Result};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Relative distance to a pole below which the excitation counts as "at the pole".
 const POLE_TOLERANCE: f64 = 1e-9;
+
+/// Default hub force amplitude $f_g$ (N): the paper's operating point, used by every
+/// model and command that takes a hub force.
+pub const DEFAULT_FORCING_N: f64 = 20e3;
+/// Default inerter Coulomb friction $f_f$ (N): the paper's operating point.
+pub const DEFAULT_FRICTION_N: f64 = 500.0;
 
 /// The helicopter data of the quarter model (whole-aircraft masses, one strut).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

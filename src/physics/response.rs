@@ -32,7 +32,8 @@ impl Solver {
     }
 }
 
-/// Everything reported for one operating point. Field names are the JSON keys.
+/// Everything reported for one operating point. Field names are the JSON keys, and the
+/// names of the study outputs of the quarter model ([`crate::study::models`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct QuarterResponse {
     /// Solver used for the friction response.
@@ -71,48 +72,6 @@ pub struct QuarterResponse {
     pub iterations: usize,
     /// Final residual of the solver (scaled).
     pub residual: f64,
-}
-
-/// Names of [`QuarterResponse::output_values`], in order: what studies can store.
-pub const OUTPUT_NAMES: [&str; 15] = [
-    "pole_hz",
-    "baseline_accel_mps2",
-    "linear_accel_mps2",
-    "accel_h1_mps2",
-    "accel_peak_mps2",
-    "linear_ratio",
-    "ratio_h1",
-    "ratio_peak",
-    "strut_elongation_ratio",
-    "strut_elongation_ratio_linear",
-    "stick_fraction",
-    "iterations",
-    "residual",
-    "inertance_kg",
-    "excitation_hz",
-];
-
-impl QuarterResponse {
-    /// The numeric outputs, in the order of [`OUTPUT_NAMES`].
-    pub fn output_values(&self) -> [f64; 15] {
-        [
-            self.pole_hz,
-            self.baseline_accel_mps2,
-            self.linear_accel_mps2,
-            self.accel_h1_mps2,
-            self.accel_peak_mps2,
-            self.linear_ratio,
-            self.ratio_h1,
-            self.ratio_peak,
-            self.strut_elongation_ratio,
-            self.strut_elongation_ratio_linear,
-            self.stick_fraction,
-            self.iterations as f64,
-            self.residual,
-            self.inertance_kg,
-            self.excitation_hz,
-        ]
-    }
 }
 
 /// Evaluate `case` with `solver`.
@@ -161,23 +120,4 @@ pub fn evaluate(case: &QuarterCase, solver: Solver) -> Result<QuarterResponse> {
         iterations,
         residual,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::physics::quarter::{QuarterModel, QuarterOperatingPoint};
-
-    /// Every output name is also the JSON key of the same value.
-    #[test]
-    fn output_names_are_the_json_keys() {
-        let model = QuarterModel::default();
-        let point =
-            QuarterOperatingPoint { forcing_n: 8e3, friction_n: 450.0, excitation_hz: 20.3, inertance_kg: 6000.0 };
-        let response = evaluate(&QuarterCase::new(model, point).unwrap(), Solver::Exact).unwrap();
-        let json = serde_json::to_value(&response).unwrap();
-        for (name, value) in OUTPUT_NAMES.iter().zip(response.output_values()) {
-            assert_eq!(json[name].as_f64(), Some(value), "{name}");
-        }
-    }
 }

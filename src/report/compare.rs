@@ -13,14 +13,14 @@
 
 use super::cell::cell;
 use super::document::{Block, Document};
-use super::exceedance::{Threshold, exceedances};
+use super::exceedance::{exceedances, Threshold};
 use super::figures::ecdf_of;
-use super::frame::{Format, write};
+use super::frame::{write, Format};
 use super::intervals::Z95;
 use super::study_data::StudyData;
-use super::study_report::{KEY_OUTPUTS, dirty_warning, provenance_rows, thresholds};
+use super::study_report::{dirty_warning, key_outputs, provenance_rows, thresholds};
 use crate::store::Provenance;
-use crate::study::spec::Parameter;
+use crate::study::job::Parameter;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -97,10 +97,14 @@ pub fn write_comparison(
         ("solver", a.study.solver.clone(), b.study.solver.clone()),
         ("design", a.study.design.clone(), b.study.design.clone()),
         ("seed", a.study.seed.to_string(), b.study.seed.to_string()),
-        ("nominal model", format!("{:?}", a.spec.quarter), format!("{:?}", b.spec.quarter)),
     ] {
         if x != y {
             rows.push(vec![what.to_string(), x, y]);
+        }
+    }
+    if let (Some(x), Some(y)) = (a.spec.model.nominal_description(), b.spec.model.nominal_description()) {
+        if x != y {
+            rows.push(vec!["nominal model".to_string(), x, y]);
         }
     }
     if rows.is_empty() {
@@ -117,7 +121,7 @@ pub fn write_comparison(
     let (mut col_out, mut col_ma, mut col_mb, mut col_d, mut col_lo, mut col_hi) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut ecdf_samples = Vec::new();
-    for output in KEY_OUTPUTS.iter().filter(|o| a.has_output(o) && b.has_output(o)) {
+    for output in key_outputs(a).iter().filter(|o| b.has_output(o)) {
         let (Some(ma), Some(mb)) = (moments(a, output), moments(b, output)) else { continue };
         let (d, lo, hi) = welch_difference((ma.0, ma.1, ma.2), (mb.0, mb.1, mb.2));
         let p95 = |v: &[f64]| crate::numeric::rank::percentile(v, 0.95);
@@ -197,7 +201,9 @@ pub fn write_comparison(
         ));
     }
 
-    if let Some(figure) = ecdf_of(format!("ratio_h1: {na} vs {nb}"), "ratio_h1", ecdf_samples) {
+    if let Some(figure) =
+        ecdf_of(format!("ratio_h1: {na} vs {nb}"), a.spec.model_info().axis_label("ratio_h1"), ecdf_samples)
+    {
         figure.save(&out_dir.join("compare_ecdf_ratio_h1"))?;
         doc.push(Block::Figure {
             stem: "compare_ecdf_ratio_h1".into(),

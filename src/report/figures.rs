@@ -10,31 +10,14 @@
 //!   Spearman rank correlations.
 //! - **Convergence** of an exceedance probability with its Wilson band.
 
-use super::exceedance::{Threshold, convergence};
+use super::exceedance::{convergence, Threshold};
 use super::plot::{Figure, Series, Style};
-use super::sensitivity::{SaltelliPoint, SobolIndices, sobol_indices};
+use super::sensitivity::{sobol_indices, SaltelliPoint, SobolIndices};
 use super::study_data::{Group, StudyData};
 use crate::numeric::rank::{percentile, spearman};
-use crate::study::design::{SaltelliRole, saltelli_role};
-use crate::study::spec::Design;
+use crate::study::design::{saltelli_role, SaltelliRole};
+use crate::study::job::Design;
 use std::collections::BTreeMap;
-
-/// Axis label of a known quantity.
-pub fn axis_label(name: &str) -> String {
-    match name {
-        "forcing_n" => "Hub force f_g (kN)".into(),
-        "friction_n" => "Friction f_f (N)".into(),
-        "excitation_hz" => "Excitation frequency (Hz)".into(),
-        "rotor_speed_deviation_pct" => "Rotor speed deviation (%)".into(),
-        "ratio_h1" => "Airframe accel. 1st harmonic / baseline".into(),
-        "ratio_peak" => "Airframe peak accel. / baseline".into(),
-        "linear_ratio" => "Frictionless inerter accel. / baseline".into(),
-        "strut_elongation_ratio" => "Strut elongation / bare strut".into(),
-        "accel_h1_mps2" => "Airframe accel. 1st harmonic (m/s²)".into(),
-        "accel_peak_mps2" => "Airframe peak accel. (m/s²)".into(),
-        other => other.replace('_', " "),
-    }
-}
 
 /// Median and 5–95% band of `y` per distinct `x` over `rows`: (x, median, p5, p95).
 fn binned(x: &[f64], y: &[Option<f64>], rows: &[usize]) -> Vec<(f64, f64, f64, f64)> {
@@ -99,7 +82,8 @@ pub fn forcing_response(data: &StudyData) -> Option<Figure> {
     }
     Some(Figure {
         title: "Airframe response vs N/rev hub force (paper Fig. 13/14)".into(),
-        x_label: axis_label("forcing_n"),
+        // Plotted in kN: the label of the input with that unit.
+        x_label: format!("{} (kN)", data.spec.model_info().input("forcing_n").map_or("forcing_n", |d| d.label)),
         y_label: format!("Airframe accel. 1st harmonic (% of baseline{})", if y_log { ", log" } else { "" }),
         y_log,
         series,
@@ -146,7 +130,7 @@ pub fn detuning(data: &StudyData) -> Option<Figure> {
     vertical_lines.push((data.spec.blade_passage_hz(), format!("tuning, N/rev = {} Hz", data.spec.blade_passage_hz())));
     Some(Figure {
         title: "Detuning: response vs excitation frequency".into(),
-        x_label: axis_label("excitation_hz"),
+        x_label: data.spec.model_info().axis_label("excitation_hz"),
         y_label: "Airframe accel. 1st harmonic (% of baseline, log)".into(),
         y_log: true,
         series,
@@ -161,12 +145,13 @@ pub fn ecdf(data: &StudyData, output: &str, groups: &[Group]) -> Option<Figure> 
     let column = data.output(output)?;
     let samples =
         groups.iter().take(8).map(|g| (g.legend(), g.rows.iter().filter_map(|&i| column[i]).collect())).collect();
-    ecdf_of(format!("Distribution of {output}"), output, samples)
+    ecdf_of(format!("Distribution of {output}"), data.spec.model_info().axis_label(output), samples)
 }
 
-/// Empirical CDFs of named samples of `output`; a logarithmic x axis when the values
-/// are positive and span more than 50×.
-pub fn ecdf_of(title: String, output: &str, samples: Vec<(String, Vec<f64>)>) -> Option<Figure> {
+/// Empirical CDFs of named samples of an output (its axis label `x_label`, from the
+/// model's definition); a logarithmic x axis when the values are positive and span more
+/// than 50×.
+pub fn ecdf_of(title: String, x_label: String, samples: Vec<(String, Vec<f64>)>) -> Option<Figure> {
     let mut series = Vec::new();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (name, mut v) in samples {
@@ -184,7 +169,7 @@ pub fn ecdf_of(title: String, output: &str, samples: Vec<(String, Vec<f64>)>) ->
     }
     Some(Figure {
         title,
-        x_label: axis_label(output),
+        x_label,
         y_label: "Cumulative probability".into(),
         x_log: lo > 0.0 && hi / lo > 50.0,
         series,

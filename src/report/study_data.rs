@@ -2,8 +2,8 @@
 //! text, and every sample with its result.
 
 use crate::store::{ResultRow, StudyRow};
-use crate::study::design::{SaltelliRole, saltelli_role};
-use crate::study::spec::{self, Design, Parameter, StudySpec};
+use crate::study::design::{saltelli_role, SaltelliRole};
+use crate::study::job::{self, Design, Parameter, StudySpec};
 use std::collections::BTreeMap;
 
 /// Everything a report needs about one study.
@@ -67,7 +67,7 @@ impl Group {
 impl StudyData {
     /// Bundle a stored study with its rows.
     pub fn new(study: StudyRow, rows: Vec<ResultRow>) -> anyhow::Result<Self> {
-        let spec = spec::parse(&format!("stored job of study {}", study.name), &study.spec_toml)?;
+        let spec = job::parse(&format!("stored job of study {}", study.name), &study.spec_toml)?;
         let n_random = spec.parameters.values().filter(|p| matches!(p, Parameter::Random(_))).count();
         let per_cell = match spec.design {
             Design::Saltelli => spec.samples_per_cell * (n_random as u64 + 2),

@@ -6,28 +6,21 @@
 
 use super::cell::cell;
 use super::document::{Block, Document};
-use super::exceedance::{Threshold, exceedances};
+use super::exceedance::{exceedances, Threshold};
 use super::figures::{self, Sensitivity};
-use super::frame::{Format, results_frame, write};
-use super::statistics::{PERCENTILES, summarize};
+use super::frame::{results_frame, write, Format};
+use super::statistics::{summarize, PERCENTILES};
 use super::study_data::StudyData;
 use crate::store::Provenance;
-use crate::study::spec::Parameter;
+use crate::study::job::Parameter;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// Outputs shown in the report's tables and figures, when the study stored them.
-pub const KEY_OUTPUTS: [&str; 9] = [
-    "ratio_h1",
-    "ratio_peak",
-    "linear_ratio",
-    "ratio_nonlinear",
-    "ratio_linear",
-    "strut_elongation_ratio",
-    "accel_h1_mps2",
-    "seat_accel_nonlinear_mps2",
-    "seat_accel_baseline_mps2",
-];
+/// Outputs shown in the report's tables and figures: the model's key outputs (in their
+/// rank order) that the study stored.
+pub fn key_outputs(data: &StudyData) -> Vec<String> {
+    data.spec.model_info().key_outputs().into_iter().filter(|o| data.has_output(o)).map(str::to_string).collect()
+}
 
 /// Choices of the reader.
 #[derive(Debug, Clone, Default)]
@@ -104,7 +97,11 @@ fn run_builds(runs: &[Provenance]) -> String {
     }
     let text: Vec<String> =
         builds.iter().map(|(l, n)| format!("{l} ({n} run{})", if *n == 1 { "" } else { "s" })).collect();
-    if text.is_empty() { "none".into() } else { text.join(", ") }
+    if text.is_empty() {
+        "none".into()
+    } else {
+        text.join(", ")
+    }
 }
 
 /// A warning when a build with uncommitted changes created or ran the study.
@@ -189,7 +186,7 @@ pub fn write_study_report(
     let thresholds = thresholds(data, &options.thresholds)?;
     let group_inputs = group_by(data, &options.group_by)?;
     let groups = data.groups(&group_inputs);
-    let key: Vec<String> = KEY_OUTPUTS.iter().filter(|o| data.has_output(o)).map(|o| o.to_string()).collect();
+    let key = key_outputs(data);
     let mut files = Vec::new();
     let mut doc = Document { title: format!("nrev report: {}", data.study.name), blocks: Vec::new() };
 

@@ -22,7 +22,7 @@
 //! Each $u$ is mapped through the parameter's quantile function
 //! ([`super::distribution`]).
 
-use super::spec::{Design, Parameter, StudySpec};
+use super::job::{Design, Parameter, StudySpec};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -240,7 +240,7 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::spec::parse;
+    use crate::study::job::parse;
 
     fn plan(text: &str) -> Plan {
         Plan::new(&parse("test.toml", text).unwrap()).unwrap()

@@ -6,10 +6,10 @@
 //! never their values. A panic inside a model is caught and stored as a failed sample
 //! ("internal error"), so one bad sample cannot stop a study.
 
-use super::model::SampleModel;
+use super::models::SampleModel;
 use crate::store::SampleResult;
 use rayon::prelude::*;
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
 /// Evaluate sample `index` with `inputs`.

@@ -1,5 +1,6 @@
 //! Job files: the TOML description of a study, parsed as written ("raw") and checked
-//! into a [`StudySpec`] with every error located by file, line and key.
+//! into a [`StudySpec`] with every error located by file, line and key. Each model reads
+//! its own section (`[quarter]`, `[airframe]`; [`super::models`]).
 //!
 //! ```toml
 //! [study]
@@ -28,9 +29,15 @@
 //! Distributions: `uniform {low, high}`, `normal {mean, std}`,
 //! `truncated_normal {mean, std, low, high}`, `lognormal {mu, sigma}` (of $\ln x$),
 //! `triangular {low, mode, high}`. Unknown keys anywhere are errors.
+//!
+//! The study's identity in a database is [`StudySpec::spec_hash`], the SHA-256 of a
+//! canonical JSON form of everything that affects results: the `[study]` table, each
+//! model's section (`null` where the quarter or airframe section is absent; a later
+//! model's absent section is left out, so registering a model changes no existing hash),
+//! the `[parameters]`, and what a model depends on outside the job (the airframe deck).
 
 use super::distribution::Distribution;
-use crate::physics::quarter::QuarterModel;
+use super::models::{self, JobText, ModelInfo, ModelSpec, SectionError};
 use crate::physics::response::Solver;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
@@ -84,37 +91,64 @@ impl Design {
     }
 }
 
-/// Model evaluated per sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModelKind {
-    /// The quarter-helicopter model (paper §3.1).
-    Quarter,
-    /// The detailed NASTRAN airframe model (paper §3.2, `[airframe]` section).
-    Airframe,
-}
+/// The name of a registered model, as `[study] model` gives it (read like an enum
+/// variant, so a wrong name lists the registered ones).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(transparent)]
+struct ModelName(&'static str);
 
-impl ModelKind {
-    /// Name as written in job files.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Quarter => "quarter",
-            ModelKind::Airframe => "airframe",
+impl<'de> Deserialize<'de> for ModelName {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct NameVisitor;
+        impl<'de> Visitor<'de> for NameVisitor {
+            type Value = ModelName;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a model name")
+            }
+            fn visit_enum<A: de::EnumAccess<'de>>(self, data: A) -> Result<ModelName, A::Error> {
+                use de::VariantAccess;
+                let (name, variant): (String, _) = data.variant()?;
+                variant.unit_variant()?;
+                match models::info(&name) {
+                    Some(m) => Ok(ModelName(m.name)),
+                    None => Err(de::Error::unknown_variant(&name, model_names())),
+                }
+            }
         }
+        deserializer.deserialize_enum("ModelName", model_names(), NameVisitor)
     }
 }
 
-#[derive(Debug, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+/// Names of the registered models.
+fn model_names() -> &'static [&'static str] {
+    static NAMES: std::sync::LazyLock<Vec<&'static str>> =
+        std::sync::LazyLock::new(|| models::MODELS.iter().map(|m| m.name).collect());
+    &NAMES
+}
+
+/// The top-level tables of a job: `study`, every model's section, `parameters`, `report`.
+fn top_level_keys() -> &'static [&'static str] {
+    static KEYS: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
+        let mut keys = vec!["study"];
+        keys.extend(models::MODELS.iter().map(|m| m.name));
+        keys.extend(["parameters", "report"]);
+        keys
+    });
+    &KEYS
+}
+
+/// Models whose absent section is written as `null` in the canonical form of the hash:
+/// those registered before the registry existed. Never extend this list.
+const NULL_WHEN_ABSENT: [&str; 2] = ["quarter", "airframe"];
+
+/// The job as written, but for the models' sections (each model reads its own) and
+/// unknown top-level keys (checked against [`top_level_keys`]).
+#[derive(Debug, Deserialize)]
 struct RawJob {
     study: RawStudy,
     #[serde(default)]
-    quarter: Option<QuarterModel>,
-    #[serde(default)]
-    airframe: Option<crate::airframe::spec::AirframeSpec>,
-    #[serde(default)]
     parameters: BTreeMap<String, Spanned<RawParameter>>,
-    #[serde(default, skip_serializing)]
+    #[serde(default)]
     report: Option<ReportSection>,
 }
 
@@ -124,7 +158,7 @@ struct RawStudy {
     name: Spanned<String>,
     #[serde(default)]
     description: Option<String>,
-    model: ModelKind,
+    model: ModelName,
     #[serde(default = "default_solver")]
     solver: Solver,
     design: Design,
@@ -231,20 +265,14 @@ pub struct StudySpec {
     pub name: String,
     /// Free text.
     pub description: Option<String>,
-    /// Model evaluated per sample.
-    pub model: ModelKind,
-    /// Friction solver.
-    pub solver: Solver,
+    /// Model evaluated per sample, as its section configures it.
+    pub model: ModelSpec,
     /// Sampling design.
     pub design: Design,
     /// Study seed.
     pub seed: u64,
     /// Samples per grid cell for sampling designs (1 for factorial).
     pub samples_per_cell: u64,
-    /// Nominal quarter-model data.
-    pub quarter: QuarterModel,
-    /// Detailed-model data (`model = "airframe"`); its deck is relative to `job_dir`.
-    pub airframe: crate::airframe::spec::AirframeSpec,
     /// Folder of the job file (relative paths in the job resolve against it).
     pub job_dir: std::path::PathBuf,
     /// Inputs by name (sorted), each fixed, gridded or random.
@@ -262,18 +290,17 @@ pub struct StudySpec {
 impl StudySpec {
     /// Name of the friction solver the samples use, as stored.
     pub fn solver_name(&self) -> &'static str {
-        match self.model {
-            ModelKind::Quarter => self.solver.name(),
-            ModelKind::Airframe => self.airframe.solver.name(),
-        }
+        self.model.solver_name()
     }
 
     /// Nominal N/rev of the model, Hz.
     pub fn blade_passage_hz(&self) -> f64 {
-        match self.model {
-            ModelKind::Quarter => self.quarter.blade_passage_hz,
-            ModelKind::Airframe => self.airframe.design().blade_passage_hz(),
-        }
+        self.model.blade_passage_hz()
+    }
+
+    /// Name, inputs and outputs of the model.
+    pub fn model_info(&self) -> &'static ModelInfo {
+        self.model.info()
     }
 }
 
@@ -287,16 +314,11 @@ pub fn load(path: &Path) -> Result<StudySpec, SpecError> {
         message: format!("cannot read: {e}"),
     })?;
     let mut spec = parse(&file, &text)?;
-    if spec.model == ModelKind::Airframe {
-        // The deck is part of what the results depend on: an edited deck is a new study.
-        let fail = |message: String| SpecError { file: file.clone(), line: 0, key: "airframe.deck".into(), message };
-        let deck = spec.airframe.deck_path(&spec.job_dir).map_err(|e| fail(e.to_string()))?;
-        let includes = spec.airframe.include_paths(&spec.job_dir);
-        let hash = crate::nastran::read_deck_with(&deck, &includes)
-            .map_err(|e| fail(format!("{}: {e}", deck.display())))?
-            .content_hash;
-        let combined = format!("{}|deck {hash:016x}", spec.spec_hash);
-        spec.spec_hash = Sha256::digest(combined.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+    // What the results depend on outside the job (a deck): an edited deck is a new study.
+    let extra = spec.model.external_identity(&spec.job_dir).map_err(|e| section_error(&file, &text, e))?;
+    if let Some(extra) = extra {
+        let combined = format!("{}|{extra}", spec.spec_hash);
+        spec.spec_hash = sha256_hex(&combined);
     }
     Ok(spec)
 }
@@ -328,6 +350,89 @@ pub fn check_study_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+fn sha256_hex(text: &str) -> String {
+    Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// A section problem located in the job file.
+fn section_error(file: &str, text: &str, e: SectionError) -> SpecError {
+    let line = e.span.as_ref().map(|s| line_of(text, s.start)).unwrap_or(0);
+    let key = e.key.unwrap_or_else(|| key_at(text, e.span.clone()));
+    SpecError { file: file.to_string(), line, key, message: e.message }
+}
+
+/// Top-level keys that are neither `study`, `parameters`, `report` nor a model's section.
+fn check_top_level_keys(text: &str) -> Result<(), SectionError> {
+    let table = toml::de::DeTable::parse(text).map_err(|e| SectionError {
+        span: e.span(),
+        key: None,
+        message: e.message().to_string(),
+    })?;
+    let allowed = top_level_keys();
+    let unknown =
+        table.get_ref().keys().filter(|k| !allowed.contains(&k.get_ref().as_ref())).min_by_key(|k| k.span().start);
+    match unknown {
+        Some(key) => Err(SectionError {
+            span: Some(key.span()),
+            key: None,
+            message: <de::value::Error as de::Error>::unknown_field(key.get_ref(), allowed).to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The raw job and every model's section, or the first problem in the file: the reads
+/// are separate passes, so of their errors the one earliest in the file is reported (as
+/// one pass over the document would).
+fn read_raw(file: &str, text: &str) -> Result<(RawJob, ModelSpec, Vec<(&'static str, Option<String>)>), SpecError> {
+    let raw = toml::from_str::<RawJob>(text).map_err(|e| SectionError {
+        span: e.span(),
+        key: None,
+        message: e.message().to_string(),
+    });
+    let keys = check_top_level_keys(text);
+    let solver = raw.as_ref().map(|r| r.study.solver).unwrap_or(Solver::Exact);
+    let model = raw.as_ref().map(|r| r.study.model.0).unwrap_or_default();
+    let sections = ModelSpec::read(model, &JobText { file, text, study_solver: solver });
+    let mut errors: Vec<SectionError> = Vec::new();
+    let (raw, sections) = match (raw, keys, sections) {
+        (Ok(raw), Ok(()), Ok(sections)) => (raw, sections),
+        (raw, keys, sections) => {
+            errors.extend(raw.err());
+            errors.extend(keys.err());
+            errors.extend(sections.err());
+            let first = errors
+                .into_iter()
+                .min_by_key(|e| e.span.as_ref().map_or(usize::MAX, |s| s.start))
+                .expect("one of the reads failed");
+            return Err(section_error(file, text, first));
+        }
+    };
+    let (chosen, canonical) = sections;
+    let chosen = chosen.ok_or_else(|| SpecError {
+        file: file.to_string(),
+        line: 0,
+        key: "study.model".into(),
+        message: format!("internal error (please report): model `{model}` read no section"),
+    })?;
+    Ok((raw, chosen, canonical))
+}
+
+/// The canonical JSON form of a job that its hash is taken of: the `[study]` table, the
+/// models' sections, the `[parameters]` (not the `[report]`, which changes no result).
+fn canonical_form(raw: &RawJob, sections: &[(&'static str, Option<String>)]) -> Result<String, serde_json::Error> {
+    let mut out = format!("{{\"study\":{}", serde_json::to_string(&raw.study)?);
+    for (name, section) in sections {
+        match section {
+            Some(json) => out.push_str(&format!(",{}:{json}", serde_json::to_string(name)?)),
+            None if NULL_WHEN_ABSENT.contains(name) => out.push_str(&format!(",{}:null", serde_json::to_string(name)?)),
+            None => {}
+        }
+    }
+    out.push_str(&format!(",\"parameters\":{}}}", serde_json::to_string(&raw.parameters)?));
+    Ok(out)
+}
+
 /// Check job text; `file` names it in errors.
 pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
     let at = |span: std::ops::Range<usize>, key: &str, message: String| SpecError {
@@ -336,20 +441,19 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
         key: key.to_string(),
         message,
     };
-    let raw: RawJob = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
-        SpecError { file: file.to_string(), line, key: key_at(text, e.span()), message: e.message().to_string() }
-    })?;
+    let (raw, model, sections) = read_raw(file, text)?;
+    let info = model.info();
     let name = raw.study.name.get_ref().trim().to_string();
     check_study_name(&name).map_err(|m| at(raw.study.name.span(), "study.name", m))?;
     let mut parameters = BTreeMap::new();
     for (key, spanned) in &raw.parameters {
         let path = format!("parameters.{key}");
-        super::model::check_input_name(raw.study.model, key).map_err(|m| at(spanned.span(), &path, m))?;
+        info.check_input_name(key).map_err(|m| at(spanned.span(), &path, m))?;
         let parameter = interpret(spanned.get_ref()).map_err(|m| at(spanned.span(), &path, m))?;
         parameters.insert(key.clone(), parameter);
     }
-    super::model::check_input_set(raw.study.model, parameters.keys()).map_err(|m| at(0..0, "parameters", m))?;
+    let names: Vec<&str> = parameters.keys().map(String::as_str).collect();
+    info.check_input_set(&names).map_err(|m| at(0..0, "parameters", m))?;
     let has_random = parameters.values().any(|p| matches!(p, Parameter::Random(_)));
     let samples_per_cell = match (raw.study.design, &raw.study.samples) {
         (Design::Factorial, Some(s)) => {
@@ -385,7 +489,7 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
         }
         (_, Some(s)) => *s.get_ref(),
     };
-    let all_outputs = super::model::output_names(raw.study.model);
+    let all_outputs: Vec<&str> = info.outputs.iter().map(|o| o.name).collect();
     let outputs = match &raw.study.outputs {
         None => all_outputs.iter().map(|s| s.to_string()).collect(),
         Some(list) => {
@@ -402,18 +506,15 @@ pub fn parse(file: &str, text: &str) -> Result<StudySpec, SpecError> {
         }
     };
     let report = raw.report.clone().unwrap_or_default();
-    let canonical = serde_json::to_string(&raw).map_err(|e| at(0..0, "", format!("internal: {e}")))?;
-    let spec_hash = Sha256::digest(canonical.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+    let canonical = canonical_form(&raw, &sections).map_err(|e| at(0..0, "", format!("internal: {e}")))?;
+    let spec_hash = sha256_hex(&canonical);
     Ok(StudySpec {
         name,
         description: raw.study.description,
-        model: raw.study.model,
-        solver: raw.study.solver,
+        model,
         design: raw.study.design,
         seed: raw.study.seed,
         samples_per_cell,
-        quarter: raw.quarter.unwrap_or_default(),
-        airframe: raw.airframe.unwrap_or_default(),
         job_dir: std::path::Path::new(file).parent().map(std::path::Path::to_path_buf).unwrap_or_default(),
         parameters,
         outputs,
@@ -546,6 +647,7 @@ fn key_at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::quarter::QuarterModel;
     use proptest::prelude::*;
 
     const JOB: &str = "[study]\nname = \"t\"\nmodel = \"quarter\"\ndesign = \"monte_carlo\"\nsamples = 10\nseed = 1\n\
@@ -556,7 +658,7 @@ mod tests {
     fn reads_a_job_and_hashes_what_matters() {
         let spec = parse("job.toml", JOB).unwrap();
         assert_eq!(spec.samples_per_cell, 10);
-        assert_eq!(spec.outputs.len(), crate::physics::response::OUTPUT_NAMES.len());
+        assert_eq!(spec.outputs.len(), models::info("quarter").unwrap().outputs.len());
         assert!(matches!(spec.parameters["forcing_n"], Parameter::Grid(ref v) if v.len() == 2));
         let cosmetic = parse("job.toml", &JOB.replace("group_by = [\"forcing_n\"]", "group_by = []")).unwrap();
         assert_eq!(spec.spec_hash, cosmetic.spec_hash);
@@ -567,8 +669,9 @@ mod tests {
     #[test]
     fn a_partial_quarter_section_keeps_table1_for_the_rest() {
         let spec = parse("j", &format!("{JOB}[quarter]\nstrut_stiffness_n_per_m = 90e6\n")).unwrap();
-        assert_eq!(spec.quarter.strut_stiffness_n_per_m, 90e6);
-        assert_eq!(spec.quarter.gearbox_mass_kg, QuarterModel::default().gearbox_mass_kg);
+        let ModelSpec::Quarter(quarter) = spec.model else { panic!("{:?}", spec.model) };
+        assert_eq!(quarter.nominal.strut_stiffness_n_per_m, 90e6);
+        assert_eq!(quarter.nominal.gearbox_mass_kg, QuarterModel::default().gearbox_mass_kg);
         assert!(parse("j", &format!("{JOB}[quarter]\nstrut_stiffnes = 90e6\n")).is_err(), "unknown keys stay errors");
     }
 
