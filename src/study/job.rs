@@ -731,6 +731,21 @@ mod tests {
         assert_eq!(got, pinned);
     }
 
+    /// A model registered later leaves its absent section out of the canonical form, so
+    /// adding one changes no existing study's hash; the quarter and airframe slots stay.
+    #[test]
+    fn a_later_models_absent_section_is_left_out_of_the_hash() {
+        let raw: RawJob = toml::from_str(JOB).unwrap();
+        let today = [("quarter", None), ("airframe", None)];
+        let later = [("quarter", None), ("airframe", None), ("later", None)];
+        let form = canonical_form(&raw, &today).unwrap();
+        assert_eq!(form, canonical_form(&raw, &later).unwrap());
+        assert!(form.contains(",\"quarter\":null,\"airframe\":null,\"parameters\":"), "{form}");
+        assert_eq!(sha256_hex(&form), parse("job.toml", JOB).unwrap().spec_hash);
+        let present = [("quarter", None), ("airframe", None), ("later", Some("{\"x\":1}".to_string()))];
+        assert!(canonical_form(&raw, &present).unwrap().contains(",\"later\":{\"x\":1},\"parameters\":"));
+    }
+
     const PINNED_HASHES: &[(&str, &str)] = &[
         ("paper_fig13.toml", "52699ca39670d657035043f5289910c7babfc0b7b202f3fe314f6297be548dfa"),
         ("detuning.toml", "3a541efef5fe576bd59caa4e5e73a7e80fc207e4938144bf42c8079708589fe3"),
