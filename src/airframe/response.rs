@@ -19,7 +19,7 @@ use super::coordinates::N_HUB;
 use super::coupling::couple;
 use super::error::{Error, Result};
 use super::friction::{
-    equivalent_damping_block, harmonic_balance_blocks, EquivalentParams, HarmonicParams, LinearBlock, Termination,
+    EquivalentParams, HarmonicParams, LinearBlock, Termination, equivalent_damping_block, harmonic_balance_blocks,
 };
 use super::hub::HubImpedance;
 use super::modal_basis::ModalDamping;
@@ -324,11 +324,7 @@ impl DetailedModel {
         harmonic_check: bool,
     ) -> Result<AirframeResponse> {
         let check = |name: &'static str, value: f64, ok: bool, reason: &str| {
-            if ok && value.is_finite() {
-                Ok(())
-            } else {
-                Err(Error::Parameter { name, value, reason: reason.into() })
-            }
+            if ok && value.is_finite() { Ok(()) } else { Err(Error::Parameter { name, value, reason: reason.into() }) }
         };
         check("forcing_n", point.forcing_n, point.forcing_n > 0.0, "the hub force must be > 0")?;
         check("friction_n", point.friction_n, point.friction_n >= 0.0, "friction must be >= 0")?;

@@ -2,9 +2,9 @@
 //! the accuracy of its reduction against the direct full-FE response (`--validate`).
 
 use super::Failure;
+use crate::airframe::Error;
 use crate::airframe::response::{AirframeOperatingPoint, FrictionSolver};
 use crate::airframe::spec::AirframeSpec;
-use crate::airframe::Error;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 

@@ -4,7 +4,7 @@
 //! the stored job, which the spec hash pins), then each shard's results are copied in;
 //! merging twice is harmless. Shards of another specification are refused.
 
-use super::{open_store, provenance, runtime, Failure};
+use super::{Failure, open_store, provenance, runtime};
 use crate::store::{NewStudy, Store, StudyRow};
 use crate::study::design::Plan;
 use crate::study::job;

@@ -1,11 +1,11 @@
 //! `nrev quarter`: one operating point of the quarter-helicopter model.
 
 use super::Failure;
-use crate::physics::quarter::{
-    QuarterCase, QuarterModel, QuarterOperatingPoint, DEFAULT_FORCING_N, DEFAULT_FRICTION_N,
-};
-use crate::physics::response::{evaluate, QuarterResponse, Solver};
 use crate::physics::Error;
+use crate::physics::quarter::{
+    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, QuarterCase, QuarterModel, QuarterOperatingPoint,
+};
+use crate::physics::response::{QuarterResponse, Solver, evaluate};
 use clap::{Args, ValueEnum};
 
 /// Arguments of `nrev quarter`.

@@ -1,7 +1,7 @@
 //! `nrev run JOB.toml`: create or resume a study, evaluate its pending samples in
 //! parallel, store every result, print a summary.
 
-use super::{database_arg, open_store, provenance, runtime, Failure};
+use super::{Failure, database_arg, open_store, provenance, runtime};
 use crate::store::{NewStudy, SampleResult, Shard, Store, StudyRow};
 use crate::study::design::Plan;
 use crate::study::models::SampleModel;

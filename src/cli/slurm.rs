@@ -7,7 +7,7 @@
 //! `submission.json` (what `status` reads).
 
 use super::script::{refuse_control, sbatch_value, shell_quote};
-use super::{open_existing, runtime, Failure};
+use super::{Failure, open_existing, runtime};
 use crate::study::job;
 use clap::{Args, Subcommand};
 use serde::{Deserialize, Serialize};

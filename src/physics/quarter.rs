@@ -47,7 +47,7 @@
 //!
 //! Source: Tamer et al., roller-screw inerter paper (shared/seed), Eq. (6)–(9), Table 1.
 
-use super::error::{non_negative, positive, Error, Result};
+use super::error::{Error, Result, non_negative, positive};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

@@ -13,9 +13,9 @@
 
 use super::cell::cell;
 use super::document::{Block, Document};
-use super::exceedance::{exceedances, Threshold};
+use super::exceedance::{Threshold, exceedances};
 use super::figures::ecdf_of;
-use super::frame::{write, Format};
+use super::frame::{Format, write};
 use super::intervals::Z95;
 use super::study_data::StudyData;
 use super::study_report::{dirty_warning, key_outputs, provenance_rows, thresholds};
@@ -102,10 +102,10 @@ pub fn write_comparison(
             rows.push(vec![what.to_string(), x, y]);
         }
     }
-    if let (Some(x), Some(y)) = (a.spec.model.nominal_description(), b.spec.model.nominal_description()) {
-        if x != y {
-            rows.push(vec!["nominal model".to_string(), x, y]);
-        }
+    if let (Some(x), Some(y)) = (a.spec.model.nominal_description(), b.spec.model.nominal_description())
+        && x != y
+    {
+        rows.push(vec!["nominal model".to_string(), x, y]);
     }
     if rows.is_empty() {
         doc.push(Block::Paragraph("The two studies have the same inputs.".into()));

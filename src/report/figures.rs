@@ -10,12 +10,12 @@
 //!   Spearman rank correlations.
 //! - **Convergence** of an exceedance probability with its Wilson band.
 
-use super::exceedance::{convergence, Threshold};
+use super::exceedance::{Threshold, convergence};
 use super::plot::{Figure, Series, Style};
-use super::sensitivity::{sobol_indices, SaltelliPoint, SobolIndices};
+use super::sensitivity::{SaltelliPoint, SobolIndices, sobol_indices};
 use super::study_data::{Group, StudyData};
 use crate::numeric::rank::{percentile, spearman};
-use crate::study::design::{saltelli_role, SaltelliRole};
+use crate::study::design::{SaltelliRole, saltelli_role};
 use crate::study::job::Design;
 use std::collections::BTreeMap;
 
@@ -97,7 +97,8 @@ pub fn detuning(data: &StudyData) -> Option<Figure> {
     let excitation: Vec<f64> = data.output("excitation_hz")?.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
     let finite: Vec<f64> = excitation.iter().copied().filter(|v| v.is_finite()).collect();
     let (lo, hi) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    if !(hi - lo > 1e-9) || !data.has_output("ratio_h1") {
+    let spread = hi - lo;
+    if spread.is_nan() || spread <= 1e-9 || !data.has_output("ratio_h1") {
         return None;
     }
     let grid_excitation = data.grid_inputs().iter().any(|g| g == "excitation_hz" || g == "rotor_speed_deviation_pct");
@@ -177,6 +178,9 @@ pub fn ecdf_of(title: String, x_label: String, samples: Vec<(String, Vec<f64>)>)
     })
 }
 
+/// One Saltelli base point's outputs: at $A$, at $B$ and at each $A_B^{(i)}$.
+type SaltelliOutputs = (Option<f64>, Option<f64>, Vec<Option<f64>>);
+
 /// Sensitivity of `output` to the random inputs over `rows`.
 pub enum Sensitivity {
     /// Sobol indices per input (Saltelli designs).
@@ -206,7 +210,7 @@ pub fn sensitivity(data: &StudyData, output: &str, group: &Group, log: bool) -> 
     if data.spec.design == Design::Saltelli {
         let d = inputs.len();
         let per_cell = data.per_cell();
-        let mut points: BTreeMap<u64, (Option<f64>, Option<f64>, Vec<Option<f64>>)> = BTreeMap::new();
+        let mut points: BTreeMap<u64, SaltelliOutputs> = BTreeMap::new();
         for &i in &group.rows {
             let index = data.rows[i].index;
             let (base, role) = saltelli_role(index % per_cell, d);

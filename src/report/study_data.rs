@@ -2,7 +2,7 @@
 //! text, and every sample with its result.
 
 use crate::store::{ResultRow, StudyRow};
-use crate::study::design::{saltelli_role, SaltelliRole};
+use crate::study::design::{SaltelliRole, saltelli_role};
 use crate::study::job::{self, Design, Parameter, StudySpec};
 use std::collections::BTreeMap;
 

@@ -6,10 +6,10 @@
 
 use super::cell::cell;
 use super::document::{Block, Document};
-use super::exceedance::{exceedances, Threshold};
+use super::exceedance::{Threshold, exceedances};
 use super::figures::{self, Sensitivity};
-use super::frame::{results_frame, write, Format};
-use super::statistics::{summarize, PERCENTILES};
+use super::frame::{Format, results_frame, write};
+use super::statistics::{PERCENTILES, summarize};
 use super::study_data::StudyData;
 use crate::store::Provenance;
 use crate::study::job::Parameter;
@@ -97,11 +97,7 @@ fn run_builds(runs: &[Provenance]) -> String {
     }
     let text: Vec<String> =
         builds.iter().map(|(l, n)| format!("{l} ({n} run{})", if *n == 1 { "" } else { "s" })).collect();
-    if text.is_empty() {
-        "none".into()
-    } else {
-        text.join(", ")
-    }
+    if text.is_empty() { "none".into() } else { text.join(", ") }
 }
 
 /// A warning when a build with uncommitted changes created or ran the study.

@@ -137,6 +137,9 @@ fn top_level_keys() -> &'static [&'static str] {
     &KEYS
 }
 
+/// A model's name and its section's canonical JSON (`None`: absent).
+type CanonicalSection = (&'static str, Option<String>);
+
 /// Models whose absent section is written as `null` in the canonical form of the hash:
 /// those registered before the registry existed. Never extend this list.
 const NULL_WHEN_ABSENT: [&str; 2] = ["quarter", "airframe"];
@@ -384,7 +387,7 @@ fn check_top_level_keys(text: &str) -> Result<(), SectionError> {
 /// The raw job and every model's section, or the first problem in the file: the reads
 /// are separate passes, so of their errors the one earliest in the file is reported (as
 /// one pass over the document would).
-fn read_raw(file: &str, text: &str) -> Result<(RawJob, ModelSpec, Vec<(&'static str, Option<String>)>), SpecError> {
+fn read_raw(file: &str, text: &str) -> Result<(RawJob, ModelSpec, Vec<CanonicalSection>), SpecError> {
     let raw = toml::from_str::<RawJob>(text).map_err(|e| SectionError {
         span: e.span(),
         key: None,
@@ -420,7 +423,7 @@ fn read_raw(file: &str, text: &str) -> Result<(RawJob, ModelSpec, Vec<(&'static 
 
 /// The canonical JSON form of a job that its hash is taken of: the `[study]` table, the
 /// models' sections, the `[parameters]` (not the `[report]`, which changes no result).
-fn canonical_form(raw: &RawJob, sections: &[(&'static str, Option<String>)]) -> Result<String, serde_json::Error> {
+fn canonical_form(raw: &RawJob, sections: &[CanonicalSection]) -> Result<String, serde_json::Error> {
     let mut out = format!("{{\"study\":{}", serde_json::to_string(&raw.study)?);
     for (name, section) in sections {
         match section {
@@ -612,11 +615,7 @@ fn interpret(raw: &RawParameter) -> Result<Parameter, String> {
 const MAX_LINSPACE: u64 = 1_000_000;
 
 fn finite(v: f64, what: &str) -> Result<f64, String> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("{what} must be finite, got {v}"))
-    }
+    if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite, got {v}")) }
 }
 
 /// 1-based line of a byte offset.

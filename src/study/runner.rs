@@ -9,7 +9,7 @@
 use super::models::SampleModel;
 use crate::store::SampleResult;
 use rayon::prelude::*;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
 /// Evaluate sample `index` with `inputs`.

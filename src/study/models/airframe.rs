@@ -6,8 +6,8 @@
 //! the study's identity: an edited deck is a new study.
 
 use super::{
-    Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs, Prepared, Section, SectionError, StudyModel,
-    DEFAULT_FORCING_N, DEFAULT_FRICTION_N,
+    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs,
+    Prepared, Section, SectionError, StudyModel,
 };
 use crate::airframe::response::{AirframeOperatingPoint, DetailedModel, FrictionSolver, StrutResult};
 use crate::airframe::spec::AirframeSpec;

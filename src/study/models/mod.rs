@@ -68,11 +68,7 @@ pub struct OutputDef {
 
 /// `label (unit)`, or the label alone for a dimensionless quantity.
 fn with_unit(label: &str, unit: &str) -> String {
-    if unit.is_empty() {
-        label.to_string()
-    } else {
-        format!("{label} ({unit})")
-    }
+    if unit.is_empty() { label.to_string() } else { format!("{label} ({unit})") }
 }
 
 impl InputDef {
@@ -307,6 +303,8 @@ impl ModelInfo {
 macro_rules! registry {
     ($($(#[$doc:meta])* $variant:ident($model:ty),)*) => {
         /// The model of a study as its job configures it.
+        // One per job: the size of the largest variant costs nothing.
+        #[allow(clippy::large_enum_variant)]
         #[derive(Debug, Clone, PartialEq)]
         pub enum ModelSpec {
             $($(#[$doc])* $variant($model),)*

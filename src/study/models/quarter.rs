@@ -11,11 +11,11 @@
 //! $\delta$ (%), unless `inertance_kg` is given.
 
 use super::{
-    Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs, Prepared, Section, SectionError, StudyModel,
-    DEFAULT_FORCING_N, DEFAULT_FRICTION_N,
+    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs,
+    Prepared, Section, SectionError, StudyModel,
 };
 use crate::physics::quarter::{QuarterCase, QuarterModel, QuarterOperatingPoint};
-use crate::physics::response::{evaluate, Solver};
+use crate::physics::response::{Solver, evaluate};
 use serde::Deserialize;
 use std::path::Path;
 use std::sync::Arc;
