@@ -1,5 +1,5 @@
 //! The models a study can evaluate per sample, one file per model, all named in one
-//! registry ([`registry!`] at the end of this file).
+//! registry (`registry!` at the end of this file).
 //!
 //! A model says what a job may set and what it produces:
 //!
@@ -13,7 +13,7 @@
 //!   [`Outputs`], and a declared output it leaves unset is an error of that sample.
 //!
 //! Adding a model: a file here with a type implementing [`StudyModel`], its `mod` line
-//! and one line in the [`registry!`] invocation (see the README, "Adding a study model").
+//! and one line in the `registry!` invocation (see the README, "Adding a study model").
 
 mod airframe;
 mod quarter;
