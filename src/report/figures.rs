@@ -286,7 +286,7 @@ pub fn sensitivity_figure(output: &str, group: &Group, result: &Sensitivity) -> 
     }
 }
 
-/// Convergence of $P[Y > y_0]$ with sample count, one curve per group (at most 8):
+/// Convergence of $P\[Y > y_0\]$ with sample count, one curve per group (at most 8):
 /// within a cell the design's points come in random order, across cells they do not.
 pub fn convergence_figure(data: &StudyData, threshold: &Threshold, groups: &[Group]) -> Option<Figure> {
     let mut series = Vec::new();

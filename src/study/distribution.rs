@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | uniform | low $a$, high $b$ | $a + (b-a)u$ |
 //! | normal | mean $m$, std $s$ | $m + s\,\Phi^{-1}(u)$ |
-//! | truncated normal | $m, s$ on $[a,b]$ | $m + s\,\Phi^{-1}(\Phi(\alpha) + u(\Phi(\beta)-\Phi(\alpha)))$ |
+//! | truncated normal | $m, s$ on $\[a,b\]$ | $m + s\,\Phi^{-1}(\Phi(\alpha) + u(\Phi(\beta)-\Phi(\alpha)))$ |
 //! | lognormal | $\mu, \sigma$ of $\ln x$ | $\exp(\mu + \sigma\Phi^{-1}(u))$ |
 //! | triangular | low, mode, high | inverse of the piecewise-quadratic CDF |
 //!
