@@ -434,13 +434,19 @@ mod tests {
             names.dedup();
             assert_eq!(names.len(), m.outputs.len(), "{}: duplicate output", m.name);
             assert!(m.outputs.iter().all(|o| !o.label.is_empty()), "{}: an output without label", m.name);
-            for name in ["forcing_n", "friction_n"] {
-                let default = m.input(name).map(|d| d.default);
-                let expected = if name == "forcing_n" { DEFAULT_FORCING_N } else { DEFAULT_FRICTION_N };
-                assert_eq!(default, Some(InputDefault::Value(expected)), "{}: {name}", m.name);
+            // A model with a hub force or a friction input uses the one default.
+            for (name, expected) in [("forcing_n", DEFAULT_FORCING_N), ("friction_n", DEFAULT_FRICTION_N)] {
+                if let Some(d) = m.input(name) {
+                    assert_eq!(d.default, InputDefault::Value(expected), "{}: {name}", m.name);
+                }
             }
         }
-        assert_eq!(MODELS.iter().map(|m| m.name).collect::<Vec<_>>(), ["quarter", "airframe"]);
+        for (name, n_inputs) in [("quarter", 9), ("airframe", 4)] {
+            let m = info(name).unwrap_or_else(|| panic!("{name} is registered"));
+            assert_eq!(m.inputs.len(), n_inputs, "{name}");
+            assert_eq!(m.input("forcing_n").map(|d| d.default), Some(InputDefault::Value(DEFAULT_FORCING_N)));
+            assert_eq!(m.input("friction_n").map(|d| d.default), Some(InputDefault::Value(DEFAULT_FRICTION_N)));
+        }
     }
 
     #[test]
