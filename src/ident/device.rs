@@ -13,45 +13,8 @@
 //! ([`friction_step`]): no regularisation, sticking handled exactly at the step level.
 
 use super::campaign::Drive;
-use super::effects::{Effect, Part, State};
+use super::effects::{Effect, Law, Part, State, friction_step};
 use super::motion::Motion;
-
-/// The law of one configuration with its effects' parameters.
-pub struct Law<'a> {
-    /// Inertance b (kg).
-    pub inertance_kg: f64,
-    /// Coulomb level f_f (N).
-    pub coulomb_n: f64,
-    /// Law effects and their parameters.
-    pub terms: Vec<(&'a dyn Effect, &'a [f64])>,
-}
-
-impl Law<'_> {
-    /// Total friction level at `state` (N, ≥ 0).
-    pub fn friction_n(&self, state: &State) -> f64 {
-        let extra: f64 =
-            self.terms.iter().map(|(e, p)| e.friction_n(p, state, self.coulomb_n, self.inertance_kg)).sum();
-        (self.coulomb_n + extra).max(0.0)
-    }
-
-    /// Smooth (non-friction, non-inertial) force at `state` (N).
-    pub fn smooth_n(&self, state: &State) -> f64 {
-        self.terms.iter().map(|(e, p)| e.smooth_force_n(p, state)).sum()
-    }
-
-    /// Device force at `state` (N).
-    pub fn force_n(&self, state: &State) -> f64 {
-        let v = state.velocity_mps;
-        let direction = if v > 0.0 {
-            1.0
-        } else if v < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        self.inertance_kg * state.accel_mps2 + self.friction_n(state) * direction + self.smooth_n(state)
-    }
-}
 
 /// Parameters of a device model: inertance per configuration, Coulomb level, and each
 /// effect's parameters (in the order of the model's effects).
@@ -63,23 +26,6 @@ pub struct Params {
     pub coulomb_n: f64,
     /// Parameters of each effect.
     pub effects: Vec<Vec<f64>>,
-}
-
-/// One set-valued Coulomb step of a mass `mass_kg` with velocity `velocity_mps` under the
-/// smooth force `force_n`, friction `friction_n` opposing its velocity relative to
-/// `reference_mps`, over `h_s`: the new velocity. Sticks (returns the reference) when
-/// friction can hold the free motion within the step.
-pub fn friction_step(
-    mass_kg: f64,
-    velocity_mps: f64,
-    force_n: f64,
-    friction_n: f64,
-    reference_mps: f64,
-    h_s: f64,
-) -> f64 {
-    let free = velocity_mps + h_s * force_n / mass_kg - reference_mps;
-    let hold = h_s * friction_n / mass_kg;
-    if free.abs() <= hold { reference_mps } else { reference_mps + free - hold * free.signum() }
 }
 
 /// Predict the measured output of `motion` with `effects` and `params` into `out`: the

@@ -17,9 +17,8 @@
 //! is crossed, then overshoots. Symplectic sub-steps resolve the
 //! contact mode ([`Motion::substeps`]).
 
-use super::super::device::{Law, friction_step};
 use super::super::motion::Motion;
-use super::{Effect, Param, Part, Scales, State, log_spaced};
+use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 

@@ -15,9 +15,8 @@
 //! reduces to a series spring $k_b$: the base mass and its damping are what tell a rig
 //! mode apart.
 
-use super::super::device::{Law, friction_step};
 use super::super::motion::Motion;
-use super::{Effect, Param, Part, Scales, State, log_spaced};
+use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 

@@ -11,15 +11,14 @@
 //! ratios 0.02 and 0.1 with the largest inertance).
 //! On a sinusoid below the series mode it raises the apparent inertance to
 //! $b/(1 - \omega^2 b/k_s)$: the rise with frequency identifies it. Simulated with the
-//! set-valued Coulomb step ([`crate::ident::device::friction_step`]) in symplectic
+//! set-valued Coulomb step ([`super::friction_step`]) in symplectic
 //! (explicit, non-dissipative) sub-steps ([`Motion::substeps`]); a series mode too fast
 //! to resolve in 64 sub-steps per sample (a light configuration) takes 64 steps implicit
 //! in the joint: the mass may not show, but the spring still deflects under the friction
 //! before the stroke slips, which rounds every friction reversal.
 
-use super::super::device::{Law, friction_step};
 use super::super::motion::Motion;
-use super::{Effect, Param, Part, Scales, State, log_spaced};
+use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
