@@ -116,7 +116,7 @@ fn main() -> anyhow::Result<()> {
     let dir = tempfile::tempdir()?;
     let deck_path = dir.path().join("deck.bdf");
     let mut file = std::io::BufWriter::new(std::fs::File::create(&deck_path)?);
-    nrev::fem::example_airframe::write_example_airframe(2_000, &mut file)?;
+    nrev::example_airframe::write_example_airframe(2_000, &mut file)?;
     drop(file);
     // A boom grid of the 2 000-grid deck (x ≈ 10 m, top).
     // Test FRFs by modal superposition of the truth's modes; NREV_BENCH_DIRECT=1: by direct

@@ -10,6 +10,7 @@
 //!   diagnosis of missing physics.
 //! - [`nastran`]: the NASTRAN bulk-data reader and writer.
 //! - [`fem`]: finite elements, assembly, constraints and the sparse modal solver.
+//! - [`example_airframe`]: the example medium-helicopter airframe, built as a NASTRAN deck.
 //! - [`study`]: job files, designs, the parallel runner.
 //! - [`store`]: the SQLite results database.
 //! - [`report`]: polars frames and exports.
@@ -23,6 +24,7 @@
 pub mod airframe;
 pub mod cli;
 pub mod correlate;
+pub mod example_airframe;
 pub mod fem;
 pub mod ident;
 pub mod nastran;

@@ -258,7 +258,7 @@ mod tests {
 
     fn example() -> Model {
         let mut text = Vec::new();
-        crate::fem::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
+        crate::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
         let deck = crate::nastran::parse_deck_str(std::str::from_utf8(&text).unwrap(), "example.bdf").unwrap();
         crate::fem::resolve(&deck, &crate::fem::Params::default()).unwrap()
     }

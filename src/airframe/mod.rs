@@ -34,9 +34,9 @@ pub mod hub;
 pub mod layout;
 pub mod modal_basis;
 pub mod reduction;
+pub mod reduction_accuracy;
 pub mod response;
 pub mod spec;
 pub mod truncation;
-pub mod validation;
 
 pub use error::{Error, Result};

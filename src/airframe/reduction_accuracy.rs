@@ -185,7 +185,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let deck = dir.join("coarse.bdf");
         let mut file = std::fs::File::create(&deck).unwrap();
-        crate::fem::example_airframe::write_example_airframe(1_000, &mut file).unwrap();
+        crate::example_airframe::write_example_airframe(1_000, &mut file).unwrap();
         let spec = BuildSpec {
             layout: LayoutSpec::default(),
             params: ReductionParams::default(),

@@ -129,11 +129,8 @@ impl AirframeSpec {
             std::fs::create_dir_all(&self.cache_dir).map_err(fail)?;
             let partial = generated.with_extension("bdf.partial");
             let mut file = std::fs::File::create(&partial).map_err(fail)?;
-            crate::fem::example_airframe::write_example_airframe(
-                crate::fem::example_airframe::DEFAULT_N_NODES,
-                &mut file,
-            )
-            .map_err(fail)?;
+            crate::example_airframe::write_example_airframe(crate::example_airframe::DEFAULT_N_NODES, &mut file)
+                .map_err(fail)?;
             std::fs::rename(&partial, &generated).map_err(fail)?;
         }
         Ok(generated)

@@ -182,7 +182,7 @@ fn validate(spec: &AirframeSpec, json: bool) -> Result<(), Failure> {
     let build = spec.build_spec(&deck).map_err(failure)?;
     let design = spec.design();
     let frequencies: Vec<f64> = VALIDATION_GRID_FRACTIONS.iter().map(|f| f * design.blade_passage_hz()).collect();
-    let v = crate::airframe::validation::validate(
+    let v = crate::airframe::reduction_accuracy::validate(
         &deck,
         &build,
         spec.rotor.mass_kg,

@@ -110,7 +110,7 @@ pub struct ExampleArgs {
     /// Output deck.
     out: PathBuf,
     /// Target number of grid points (the mesh density scales to it).
-    #[arg(long, default_value_t = crate::fem::example_airframe::DEFAULT_N_NODES as u32, value_parser = clap::value_parser!(u32).range(500..=2_000_000))]
+    #[arg(long, default_value_t = crate::example_airframe::DEFAULT_N_NODES as u32, value_parser = clap::value_parser!(u32).range(500..=2_000_000))]
     nodes: u32,
 }
 
@@ -128,7 +128,7 @@ fn example(args: &ExampleArgs) -> Result<(), Failure> {
     let file =
         std::fs::File::create(&args.out).map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.out.display())))?;
     let mut writer = std::io::BufWriter::new(file);
-    let summary = crate::fem::example_airframe::write_example_airframe(args.nodes as usize, &mut writer)
+    let summary = crate::example_airframe::write_example_airframe(args.nodes as usize, &mut writer)
         .map_err(|e| Failure::runtime(anyhow::anyhow!("{}: {e}", args.out.display())))?;
     std::io::Write::flush(&mut writer).map_err(|e| Failure::runtime(anyhow::anyhow!("{}: {e}", args.out.display())))?;
     println!(

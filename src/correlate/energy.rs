@@ -144,7 +144,7 @@ mod tests {
     #[test]
     fn region_projections_partition_the_modal_energies() {
         let mut text = Vec::new();
-        crate::fem::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
+        crate::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
         let deck = crate::nastran::parse_deck_str(std::str::from_utf8(&text).unwrap(), "ex.bdf").unwrap();
         let model = resolve(&deck, &Params::default()).unwrap();
         let system = assemble(&model).unwrap();

@@ -1,13 +1,17 @@
-//! Writes an [`Airframe`] as a complete SOL 103 deck: a `$` comment header documenting the
-//! model, landmarks, struts and masses; executive and case control (`METHOD = 1`); bulk
-//! data in small-field format; `ENDDATA`. Free–free: no SPC.
+//! An [`Airframe`] as a [`Deck`] of typed cards, and the complete SOL 103 deck text: a `$`
+//! comment header documenting the model, landmarks, struts, masses and properties;
+//! executive and case control (`METHOD = 1`); the bulk data written by the NASTRAN writer
+//! ([`crate::nastran::write_bulk`], small field); `ENDDATA`. Free–free: no SPC.
 
-use std::fmt::Write as _;
-
-use crate::fem::example_airframe::card::{Field, push_card};
-use crate::fem::example_airframe::model::{Airframe, ids};
-use crate::fem::example_airframe::properties as prop;
-use crate::fem::example_airframe::summary::Summary;
+use crate::example_airframe::model::{Airframe, ids};
+use crate::example_airframe::properties as prop;
+use crate::example_airframe::rounding::rounded;
+use crate::example_airframe::summary::Summary;
+use crate::nastran::cards::{
+    Cbar, Celas2, Conm2, Cquad4, Crod, Ctria3, DofRef, EigenNorm, Eigrl, Grid, Mat1, MaterialOrientation, Orientation,
+    Pbar, Pbarl, PbarlSection, Prod, Pshell, Rbe2,
+};
+use crate::nastran::{Components, Deck, Element, Format, Loc, Mass, Material, Method, Property, Rigid, write_bulk};
 
 fn header(a: &Airframe, s: &Summary, out: &mut String) {
     let mut h = |line: String| {
@@ -53,8 +57,8 @@ fn header(a: &Airframe, s: &Summary, out: &mut String) {
         "  {:>4}  main gearbox centre: CONM2 {} of {} kg, I11/I22/I33 = {:?} kg m2; RBE2 {} (123456)",
         ids::GEARBOX_GRID,
         ids::GEARBOX_CONM2,
-        crate::fem::example_airframe::model::GEARBOX_MASS_KG,
-        crate::fem::example_airframe::model::GEARBOX_INERTIA_KG_M2,
+        crate::example_airframe::model::GEARBOX_MASS_KG,
+        crate::example_airframe::model::GEARBOX_INERTIA_KG_M2,
         ids::GEARBOX_RBE2
     ));
     h(format!(
@@ -87,7 +91,7 @@ fn header(a: &Airframe, s: &Summary, out: &mut String) {
             grid,
             who,
             ids::SEAT_CONM2[i],
-            crate::fem::example_airframe::model::SEAT_MASS_KG,
+            crate::example_airframe::model::SEAT_MASS_KG,
             ids::SEAT_RBE2[i],
             a.seat_floor_grids[i]
         ));
@@ -119,12 +123,9 @@ fn header(a: &Airframe, s: &Summary, out: &mut String) {
     h(format!(
         "  main gearbox (CONM2 {})               {:>9.2}",
         ids::GEARBOX_CONM2,
-        crate::fem::example_airframe::model::GEARBOX_MASS_KG
+        crate::example_airframe::model::GEARBOX_MASS_KG
     ));
-    h(format!(
-        "  seats + occupants (CONM2 23, 24)     {:>9.2}",
-        2.0 * crate::fem::example_airframe::model::SEAT_MASS_KG
-    ));
+    h(format!("  seats + occupants (CONM2 23, 24)     {:>9.2}", 2.0 * crate::example_airframe::model::SEAT_MASS_KG));
     for g in &a.mass_groups {
         h(format!(
             "  {:<32}     {:>9.2}  over {} grids, CONM2 {}-{}",
@@ -137,126 +138,197 @@ fn header(a: &Airframe, s: &Summary, out: &mut String) {
         s.centre_of_gravity_m[0], s.centre_of_gravity_m[1], s.centre_of_gravity_m[2]
     ));
     h(String::new());
+    h("Properties (PID  card  name):".into());
+    for (pid, card, name) in [prop::CABIN_SKIN, prop::BOOM_SKIN, prop::FLOOR]
+        .iter()
+        .map(|p| (p.pid, "PSHELL", p.name))
+        .chain(
+            [prop::FRAME, prop::MAIN_FRAME, prop::BOOM_FRAME, prop::STRINGER, prop::LONGERON, prop::FLOOR_BEAM]
+                .iter()
+                .map(|p| (p.pid, "PBAR", p.name)),
+        )
+        .chain([(prop::MAST.pid, "PBARL", prop::MAST.name), (prop::STRUT_PID, "PROD", "main-gearbox struts")])
+    {
+        h(format!("  {pid:>4}  {card:<6}  {name}"));
+    }
+    h(String::new());
     h(format!("Modes: EIGRL 1, V2 = {} Hz (case control METHOD = 1).", s.max_frequency_hz));
 }
 
-fn bulk(a: &Airframe, s: &Summary, out: &mut String) {
-    use Field::{Blank, Int, Real, Text};
-    push_card(out, "EIGRL", &[Int(1), Blank, Real(s.max_frequency_hz)]);
+/// The model as typed cards, every real rounded as an 8-column field holds it
+/// ([`rounded`]), so that the small-field text the writer makes reads back to this deck.
+pub(crate) fn deck(a: &Airframe, s: &Summary) -> Deck {
+    let loc = Loc::default();
+    let mut d = Deck::default();
+    d.case_control.sol = Some("103".to_string());
+    d.case_control.global.method = Some(1);
+    d.methods.insert(
+        1,
+        Method::Eigrl(Eigrl {
+            sid: 1,
+            v1: None,
+            v2: Some(rounded(s.max_frequency_hz)),
+            nd: None,
+            msglvl: 0,
+            maxset: None,
+            shfscl: None,
+            norm: EigenNorm::Mass,
+            options: Vec::new(),
+            loc,
+        }),
+    );
     for m in [prop::ALUMINIUM, prop::STEEL] {
-        push_card(out, "MAT1", &[m.mid.into(), Real(m.young_pa), Blank, Real(m.poisson_nd), Real(m.density_kg_per_m3)]);
+        let (e, nu) = (rounded(m.young_pa), rounded(m.poisson_nd));
+        // G blank: completed from E and NU as the reader does.
+        let (e, g, nu) = crate::nastran::cards::material::complete_e_g_nu(Some(e), None, Some(nu))
+            .expect("E and NU of the example materials are valid");
+        let mat1 = Mat1 {
+            mid: m.mid,
+            e,
+            g,
+            nu,
+            completed: [false, true, false],
+            rho: rounded(m.density_kg_per_m3),
+            a: 0.0,
+            tref: 0.0,
+            ge: 0.0,
+            limits: [0.0; 3],
+            mcsid: None,
+            loc,
+        };
+        d.materials.insert(m.mid, Material::Mat1(mat1));
     }
-    out.push_str("$ shells: PID MID1 T MID2 12I/T3 MID3 TS/T NSM\n");
     for p in [prop::CABIN_SKIN, prop::BOOM_SKIN, prop::FLOOR] {
-        let mid = p.material.mid.into();
-        let nsm = if p.nsm_kg_per_m2 == 0.0 { Blank } else { Real(p.nsm_kg_per_m2) };
-        push_card(
-            out,
-            "PSHELL",
-            &[p.pid.into(), mid, Real(p.thickness_m), mid, Real(p.bending_ratio_nd), mid, Blank, nsm],
-        );
+        let mid = Some(p.material.mid);
+        let pshell = Pshell {
+            pid: p.pid,
+            mid1: mid,
+            t: Some(rounded(p.thickness_m)),
+            mid2: mid,
+            bending_ratio: rounded(p.bending_ratio_nd),
+            mid3: mid,
+            ts_t: 0.833333,
+            nsm: rounded(p.nsm_kg_per_m2),
+            z1: None,
+            z2: None,
+            mid4: None,
+            loc,
+        };
+        d.properties.insert(p.pid, Property::Pshell(pshell));
     }
-    out.push_str("$ bars: PID MID A I1 I2 J\n");
     for p in [prop::FRAME, prop::MAIN_FRAME, prop::BOOM_FRAME, prop::STRINGER, prop::LONGERON, prop::FLOOR_BEAM] {
-        let _ = writeln!(out, "$ {}", p.name);
-        push_card(
-            out,
-            "PBAR",
-            &[p.pid.into(), p.material.mid.into(), Real(p.area_m2), Real(p.i1_m4), Real(p.i2_m4), Real(p.torsion_m4)],
-        );
+        let pbar = Pbar {
+            pid: p.pid,
+            mid: p.material.mid,
+            a: rounded(p.area_m2),
+            i1: rounded(p.i1_m4),
+            i2: rounded(p.i2_m4),
+            i12: 0.0,
+            j: rounded(p.torsion_m4),
+            nsm: 0.0,
+            stress_points: [[0.0; 2]; 4],
+            k1: None,
+            k2: None,
+            loc,
+        };
+        d.properties.insert(p.pid, Property::Pbar(pbar));
     }
-    let _ = writeln!(out, "$ {}", prop::MAST.name);
-    push_card(
-        out,
-        "PBARL",
-        &[
-            prop::MAST.pid.into(),
-            prop::MAST.material.mid.into(),
-            Blank,
-            Text("TUBE"),
-            Blank,
-            Blank,
-            Blank,
-            Blank,
-            Real(prop::MAST.outer_radius_m),
-            Real(prop::MAST.inner_radius_m),
-        ],
-    );
-    out.push_str("$ main-gearbox struts\n");
-    push_card(
-        out,
-        "PROD",
-        &[prop::STRUT_PID.into(), prop::STEEL.mid.into(), Real(a.strut_area_m2), Real(prop::STRUT_TORSION_M4)],
-    );
+    let mast = &prop::MAST;
+    let section = PbarlSection::from_dims("TUBE", &[rounded(mast.outer_radius_m), rounded(mast.inner_radius_m)])
+        .expect("TUBE takes two dimensions");
+    let pbarl = Pbarl { pid: mast.pid, mid: mast.material.mid, group: "MSCBML0".to_string(), section, nsm: 0.0, loc };
+    d.properties.insert(mast.pid, Property::Pbarl(pbarl));
+    let prod = Prod {
+        pid: prop::STRUT_PID,
+        mid: prop::STEEL.mid,
+        a: rounded(a.strut_area_m2),
+        j: rounded(prop::STRUT_TORSION_M4),
+        c: 0.0,
+        nsm: 0.0,
+        loc,
+    };
+    d.properties.insert(prop::STRUT_PID, Property::Prod(prod));
 
-    out.push_str("$ grids\n");
     for g in &a.grids {
-        push_card(out, "GRID", &[g.id.into(), Blank, Real(g.xyz_m[0]), Real(g.xyz_m[1]), Real(g.xyz_m[2])]);
+        let x = g.xyz_m.map(rounded);
+        d.grids.insert(g.id, Grid { id: g.id, cp: 0, x, cd: 0, ps: Components::NONE, seid: 0, loc });
     }
-    out.push_str("$ skin and floor shells\n");
     for sh in &a.shells {
-        let name = if sh.grids.len() == 4 { "CQUAD4" } else { "CTRIA3" };
-        let mut f: Vec<Field> = vec![sh.eid.into(), sh.property.pid.into()];
-        f.extend(sh.grids.iter().map(|&g| Field::from(g)));
-        push_card(out, name, &f);
+        let (eid, pid) = (sh.eid, sh.property.pid);
+        let orientation = MaterialOrientation::Angle(0.0);
+        let element = match *sh.grids.as_slice() {
+            [g1, g2, g3, g4] => Element::Cquad4(Cquad4 {
+                eid,
+                pid,
+                nodes: [g1, g2, g3, g4],
+                orientation,
+                zoffs: 0.0,
+                tflag: 0,
+                t: [None; 4],
+                loc,
+            }),
+            [g1, g2, g3] => Element::Ctria3(Ctria3 {
+                eid,
+                pid,
+                nodes: [g1, g2, g3],
+                orientation,
+                zoffs: 0.0,
+                tflag: 0,
+                t: [None; 3],
+                loc,
+            }),
+            _ => unreachable!("shells have three or four grids"),
+        };
+        d.elements.insert(eid, element);
     }
-    out.push_str("$ frames, stringers, longerons, floor beams, mast: EID PID GA GB X1 X2 X3\n");
     for b in &a.bars {
-        push_card(
-            out,
-            "CBAR",
-            &[
-                b.eid.into(),
-                b.pid.into(),
-                b.ends[0].into(),
-                b.ends[1].into(),
-                Real(b.orientation[0]),
-                Real(b.orientation[1]),
-                Real(b.orientation[2]),
-            ],
-        );
+        let cbar = Cbar {
+            eid: b.eid,
+            pid: b.pid,
+            nodes: b.ends,
+            orientation: Orientation::Vector(b.orientation.map(rounded)),
+            offt: "GGG".to_string(),
+            pa: Components::NONE,
+            pb: Components::NONE,
+            wa: [0.0; 3],
+            wb: [0.0; 3],
+            loc,
+        };
+        d.elements.insert(b.eid, Element::Cbar(cbar));
     }
-    out.push_str("$ main-gearbox struts: GA = airframe terminal, GB = gearbox terminal\n");
     for r in &a.rods {
-        push_card(out, "CROD", &[r.eid.into(), prop::STRUT_PID.into(), r.ends[0].into(), r.ends[1].into()]);
+        d.elements.insert(r.eid, Element::Crod(Crod { eid: r.eid, pid: prop::STRUT_PID, nodes: r.ends, loc }));
     }
-    out.push_str("$ gearbox base springs\n");
     for sp in &a.springs {
-        push_card(
-            out,
-            "CELAS2",
-            &[
-                sp.eid.into(),
-                Real(sp.stiffness),
-                sp.grids[0].into(),
-                Int(i64::from(sp.component)),
-                sp.grids[1].into(),
-                Int(i64::from(sp.component)),
-            ],
-        );
+        let dofs = sp.grids.map(|id| Some(DofRef { id, component: sp.component }));
+        let celas2 = Celas2 { eid: sp.eid, k: rounded(sp.stiffness), dofs, ge: 0.0, s: 0.0, loc };
+        d.elements.insert(sp.eid, Element::Celas2(celas2));
     }
-    out.push_str("$ rigid elements\n");
+    let all = Components::from_digits("123456").expect("123456 are components");
     for r in &a.rigids {
-        let mut f: Vec<Field> = vec![r.eid.into(), r.independent.into(), Int(123456)];
-        f.extend(r.dependents.iter().map(|&g| Field::from(g)));
-        push_card(out, "RBE2", &f);
+        let rbe2 = Rbe2 { eid: r.eid, gn: r.independent, cm: all, gm: r.dependents.clone(), alpha: 0.0, loc };
+        d.rigids.insert(r.eid, Rigid::Rbe2(rbe2));
     }
-    out.push_str("$ concentrated masses: EID G CID M X1 X2 X3 / I11 I21 I22 I31 I32 I33\n");
     for m in &a.masses {
-        let mut f = vec![m.eid.into(), m.grid.into(), Blank, Real(m.mass_kg)];
-        if let Some([i11, i22, i33]) = m.inertia_kg_m2 {
-            f.extend([Blank, Blank, Blank, Blank, Real(i11), Blank, Real(i22), Blank, Blank, Real(i33)]);
-        }
-        push_card(out, "CONM2", &f);
+        // I11, I21, I22, I31, I32, I33: principal axes along the basic frame.
+        let inertia = m
+            .inertia_kg_m2
+            .map_or([0.0; 6], |[i11, i22, i33]| [rounded(i11), 0.0, rounded(i22), 0.0, 0.0, rounded(i33)]);
+        let conm2 =
+            Conm2 { eid: m.eid, grid: m.grid, cid: 0, mass: rounded(m.mass_kg), offset: [0.0; 3], inertia, loc };
+        d.masses.insert(m.eid, Mass::Conm2(conm2));
     }
+    d
 }
 
-/// The complete deck text.
+/// The complete deck text: the header, executive and case control, then the bulk data of
+/// [`deck`] written by [`write_bulk`] in small-field format.
 pub(crate) fn deck_text(a: &Airframe, s: &Summary) -> String {
-    let mut out = String::with_capacity(120 * (a.grids.len() + a.shells.len() + a.bars.len() + a.masses.len()) + 8192);
+    let d = deck(a, s);
+    let mut out = String::with_capacity(80 * (a.grids.len() + a.shells.len() + a.bars.len() + a.masses.len()) + 8192);
     header(a, s, &mut out);
     out.push_str("$\nSOL 103\nCEND\nTITLE = nrev example airframe\nECHO = NONE\nMETHOD = 1\nBEGIN BULK\n");
-    bulk(a, s, &mut out);
+    out.push_str(&write_bulk(&d, Format::Small));
     out.push_str("ENDDATA\n");
     out
 }

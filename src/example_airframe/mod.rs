@@ -26,13 +26,13 @@
 //! bars have no offsets (frames and stringers share the skin grids) and no shear
 //! flexibility; the struts are pinned (CROD: axial and torsion only).
 
-mod card;
+mod deck;
 mod geometry;
 mod model;
 mod properties;
+mod rounding;
 mod sizing;
 mod summary;
-mod writer;
 
 pub use summary::{ElementCounts, MeshDensity, Strut, Summary};
 
@@ -48,7 +48,7 @@ pub const DEFAULT_N_NODES: usize = 30_000;
 /// # Example
 /// ```
 /// let mut deck = Vec::new();
-/// let summary = nrev::fem::example_airframe::write_example_airframe(2_000, &mut deck)?;
+/// let summary = nrev::example_airframe::write_example_airframe(2_000, &mut deck)?;
 /// assert!((summary.n_nodes as f64 - 2_000.0).abs() < 200.0);
 /// assert_eq!(summary.struts[0].element_id, 11);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -56,7 +56,7 @@ pub const DEFAULT_N_NODES: usize = 30_000;
 pub fn write_example_airframe(n_nodes_target: usize, out: &mut impl std::io::Write) -> std::io::Result<Summary> {
     let airframe = model::Airframe::build(n_nodes_target);
     let summary = Summary::of(&airframe);
-    out.write_all(writer::deck_text(&airframe, &summary).as_bytes())?;
+    out.write_all(deck::deck_text(&airframe, &summary).as_bytes())?;
     Ok(summary)
 }
 
@@ -69,6 +69,20 @@ mod tests {
         let mut buf = Vec::new();
         let s = write_example_airframe(n, &mut buf).expect("writing to a Vec cannot fail");
         (String::from_utf8(buf).expect("the deck is ASCII"), s)
+    }
+
+    /// The small-field text loses nothing: read back, it is the deck that was built
+    /// (compared as free-field text, which writes every real exactly).
+    #[test]
+    fn written_deck_reads_back_to_the_built_deck() {
+        use crate::nastran::{Format, write_deck};
+        let airframe = model::Airframe::build(2_000);
+        let summary = Summary::of(&airframe);
+        let built = deck::deck(&airframe, &summary);
+        let read = crate::nastran::parse_deck_str(&deck::deck_text(&airframe, &summary), "example_airframe.bdf")
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        assert!(read.warnings.is_empty(), "{:?}", read.warnings);
+        assert_eq!(write_deck(&read, Format::Free), write_deck(&built, Format::Free));
     }
 
     #[test]

@@ -17,12 +17,12 @@
 //! - seats: a CONM2 (100 kg) per seat on an RBE2 to the four floor grids nearest the corners
 //!   of a 0.4 m x 0.4 m footprint; non-structural masses as CONM2 spread over grid groups.
 
-use crate::fem::example_airframe::card::rounded;
-use crate::fem::example_airframe::geometry::{
+use crate::example_airframe::geometry::{
     self, FLOOR_EDGE_THETA_RAD, FLOOR_FIRST_FRAME, FLOOR_LAST_FRAME, N_CABIN_BAYS, N_FRAMES, STRUT_THETA_RAD,
 };
-use crate::fem::example_airframe::properties::{self as prop, Bar as BarProperty, Shell as ShellProperty};
-use crate::fem::example_airframe::sizing::MeshSize;
+use crate::example_airframe::properties::{self as prop, Bar as BarProperty, Shell as ShellProperty};
+use crate::example_airframe::rounding::rounded;
+use crate::example_airframe::sizing::MeshSize;
 
 /// Fixed grid ids of the landmarks (independent of the mesh density).
 pub(crate) mod ids {

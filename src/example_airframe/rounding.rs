@@ -1,34 +1,13 @@
-//! Small-field (8-column) NASTRAN card writer.
+//! The values of the example airframe as an 8-column (small-field) NASTRAN field holds them.
 //!
-//! A card is its name in field 1 and up to eight data fields per line; longer cards continue
-//! on lines whose field 1 is blank (no continuation markers). Reals are written in the
-//! shortest form that keeps the most significant digits within 8 columns, always with a
-//! decimal point, using NASTRAN's exponent shorthand (`2.5-3` for 2.5e-3, `7.1+10`).
+//! Every real of the model is rounded here before it enters the [`crate::nastran::Deck`]:
+//! to the most significant digits whose shortest text, always with a decimal point and
+//! with NASTRAN's exponent shorthand (`2.5-3` for 2.5e-3, `7.1+10`), fits in 8 columns.
+//! The writer then writes each value exactly, so a reader of the deck gets the very
+//! numbers the generator computed with (the documented masses and strut lengths are exact).
+//! This is the rounding the generator has always used; keeping it keeps the model the same.
 
-use std::fmt::Write as _;
-
-/// One data field.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Field<'a> {
-    Int(i64),
-    Real(f64),
-    Text(&'a str),
-    Blank,
-}
-
-impl From<u32> for Field<'_> {
-    fn from(v: u32) -> Self {
-        Field::Int(i64::from(v))
-    }
-}
-
-impl From<f64> for Field<'_> {
-    fn from(v: f64) -> Self {
-        Field::Real(v)
-    }
-}
-
-/// Format a real in at most 8 columns (see the module docs). Non-finite values never reach
+/// A real as text of at most 8 columns (see the module docs). Non-finite values never reach
 /// here: the generator only produces finite geometry.
 pub(crate) fn format_real(x: f64) -> String {
     if x == 0.0 {
@@ -102,32 +81,6 @@ fn trim_zeros(s: &str) -> String {
     if s.contains('.') { s.trim_end_matches('0').to_string() } else { s.to_string() }
 }
 
-fn format_field(f: &Field) -> String {
-    match *f {
-        Field::Int(v) => v.to_string(),
-        Field::Real(v) => format_real(v),
-        Field::Text(t) => t.to_string(),
-        Field::Blank => String::new(),
-    }
-}
-
-/// Append one card (with continuation lines as needed) to `out`.
-pub(crate) fn push_card(out: &mut String, name: &str, fields: &[Field]) {
-    let _ = write!(out, "{name:<8}");
-    let mut line = String::new();
-    for (i, f) in fields.iter().enumerate() {
-        if i > 0 && i % 8 == 0 {
-            out.push_str(line.trim_end());
-            out.push('\n');
-            line.clear();
-            out.push_str("        ");
-        }
-        let _ = write!(line, "{:<8}", format_field(f));
-    }
-    out.push_str(line.trim_end());
-    out.push('\n');
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,13 +104,5 @@ mod tests {
         assert_eq!(format_real(-0.5), "-.5");
         assert_eq!(format_real(3.0), "3.");
         assert_eq!(format_real(0.0), "0.");
-    }
-
-    #[test]
-    fn long_cards_continue_with_blank_field_one() {
-        let mut s = String::new();
-        let ids: Vec<Field> = (1..=10u32).map(Field::from).collect();
-        push_card(&mut s, "RBE2", &ids);
-        assert_eq!(s, "RBE2    1       2       3       4       5       6       7       8\n        9       10\n");
     }
 }

@@ -13,7 +13,7 @@
 //! whose shells are closest to square in the cabin and at mid-boom. The search is exhaustive
 //! over a bounded range and uses strict comparisons, so the result is deterministic.
 
-use crate::fem::example_airframe::geometry::{self, FLOOR_FIRST_FRAME, FLOOR_LAST_FRAME, N_BOOM_BAYS, N_CABIN_BAYS};
+use crate::example_airframe::geometry::{self, FLOOR_FIRST_FRAME, FLOOR_LAST_FRAME, N_BOOM_BAYS, N_CABIN_BAYS};
 
 /// Grids that are not part of the skin or floor mesh (hub, mast base, gearbox centre, two
 /// gearbox feet, four strut upper terminals, two seats).

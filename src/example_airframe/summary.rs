@@ -5,8 +5,8 @@
 //! $\tfrac12 |e_1 \times e_2|$ for a CTRIA3; bars and rods $\rho A L$; CONM2 masses as
 //! given. The centre of gravity places each element's mass at the mean of its grids.
 
-use crate::fem::example_airframe::model::{Airframe, ids};
-use crate::fem::example_airframe::properties as prop;
+use crate::example_airframe::model::{Airframe, ids};
+use crate::example_airframe::properties as prop;
 use crate::numeric::vec3::{cross, norm, sub};
 
 /// Number of cards of each element type in the deck.

@@ -668,7 +668,7 @@ fn rigid_element_chains_and_cycles() {
 #[test]
 fn small_example_airframe_free_free() {
     let mut text = Vec::new();
-    let summary = crate::fem::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
+    let summary = crate::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
     let (_, r) = solve(std::str::from_utf8(&text).unwrap(), Params::default(), 50.0);
     eprintln!("example airframe 2k: {} DOF, modes {:?}", r.n_dof, r.frequencies_hz);
     let elastic = r.frequencies_hz[6];

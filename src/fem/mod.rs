@@ -34,7 +34,6 @@ pub mod dense;
 pub mod eigen;
 pub mod element;
 pub mod error;
-pub mod example_airframe;
 pub mod material;
 pub mod matrix_market;
 pub mod modal_file;
@@ -52,4 +51,4 @@ pub use params::{MassChoice, Params};
 pub use resolve::resolve;
 
 #[cfg(test)]
-mod validation;
+mod analytic_checks;
