@@ -20,8 +20,12 @@
 //! fails. It stops when every $v_i$ changes by less than the relative tolerance (default
 //! $10^{-6}$) and $\max_i|\min(\cdot)|$ is below it too. Assumes the mobility $i\omega G_{AA}$ has a
 //! positive semidefinite Hermitian part (passive structure), so the solution is unique.
-
-#![allow(clippy::needless_range_loop)] // dense kernels index several arrays in step
+//!
+//! With one inerter this is the quarter model's equivalent damping
+//! ([`crate::physics::solve::equivalent`]), the same fixed point reached by a different
+//! algorithm (the paper's scalar iteration with Aitken's acceleration); test
+//! `quarter_model_is_the_one_inerter_case` checks they agree to 1e-8. That module says why
+//! both are kept.
 
 use super::dense_lu::{lu_factor, lu_solve};
 use super::{Error, LinearBlock, LinearSystem, Termination, check_block, check_scalars};

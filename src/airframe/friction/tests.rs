@@ -523,3 +523,59 @@ fn analytic_jacobian_matches_finite_differences() {
     println!("worst Jacobian mismatch {worst:.2e}");
     assert!(worst < 1e-5, "{worst}");
 }
+
+// ------------------------------------------------------------------ the quarter model
+
+/// The quarter model of `physics` (paper Eq. 6–9) as a one-inerter [`LinearSystem`]: δ is the
+/// strut elongation, the output the airframe acceleration, the forcing the quarter hub force.
+struct QuarterAsSystem(crate::physics::quarter::QuarterCase);
+
+impl LinearSystem for QuarterAsSystem {
+    fn n_friction(&self) -> usize {
+        1
+    }
+    fn n_outputs(&self) -> usize {
+        1
+    }
+    fn block(&self, w: f64) -> LinearBlock {
+        let q = &self.0;
+        let total = q.gearbox_kg() + q.airframe_kg();
+        let g = 1.0 / (q.model.strut_stiffness_n_per_m - (q.reduced_mass_kg() + q.point.inertance_kg) * w * w);
+        let d = q.airframe_kg() / total * g;
+        let to_accel = q.gearbox_kg() / total * w * w;
+        LinearBlock {
+            nl_from_force: vec![C::new(d, 0.0)],
+            nl_from_nl: Mat::from_fn(1, 1, |_, _| C::new(g, 0.0)),
+            out_from_force: vec![C::new(1.0 / total + to_accel * d, 0.0)],
+            out_from_nl: Mat::from_fn(1, 1, |_, _| C::new(to_accel * g, 0.0)),
+        }
+    }
+}
+
+/// The quarter model's equivalent damping (`physics::solve::equivalent`) is the n = 1 case of
+/// this solver: the same describing function and the same fixed point, sliding or locked.
+/// Both are kept because their algorithms differ (see the module docs of each): at a
+/// tolerance of 1e-10 they agree to 1e-8, not to the last bit the quarter results pin.
+#[test]
+fn quarter_model_is_the_one_inerter_case() {
+    use crate::physics::quarter::{QuarterCase, QuarterModel};
+    use crate::physics::solve::equivalent::{QuarterEquivalentParams, steady_state};
+    let params = EquivalentParams::default().with_tolerance(1e-10).unwrap();
+    let cases = [(20e3, 500.0, 20.0), (5e3, 600.0, 20.0), (10e3, 400.0, 19.5), (15e3, 500.0, 21.0), (2e3, 500.0, 20.0)];
+    for (forcing_n, friction_n, hz) in cases {
+        let case = QuarterCase::tuned(QuarterModel::default(), forcing_n, friction_n, hz).unwrap();
+        let quarter = steady_state(&case, &QuarterEquivalentParams::default()).unwrap();
+        let (w, force) = (case.omega_rad_s(), case.quarter_force_n());
+        let system = QuarterAsSystem(case);
+        let general = equivalent_damping(&system, w, force, &[friction_n], &params).unwrap();
+        assert_eq!(general.termination, Termination::Converged);
+        assert_eq!(general.locked[0], quarter.locked, "{forcing_n} N, {friction_n} N");
+        let accel = quarter.phasors.airframe_accel_mps2;
+        assert!(rel(general.output[0], accel) < 1e-8, "{forcing_n} N: {} vs {accel}", general.output[0]);
+        let z = quarter.phasors.elongation_m;
+        assert!((general.elongation_m[0] - z).norm() <= 1e-8 * z.norm().max(1e-6), "{forcing_n} N: elongation");
+        if let (Some(a), Some(b)) = (general.damping_ns_per_m[0], quarter.damping_ns_per_m) {
+            assert!((a / b - 1.0).abs() < 1e-8, "{forcing_n} N: damping {a} vs {b}");
+        }
+    }
+}

@@ -18,7 +18,17 @@
 //! The approximation ignores sticking and the higher harmonics of the friction force; the
 //! exact solver ([`super::exact`]) shows what that costs.
 //!
-//! Source: Tamer et al., roller-screw inerter paper (shared/seed), §3.2 and its ref. [48].
+//! Source: Tamer et al., roller-screw inerter paper (shared/seed), §3.2 and its ref. \[48\].
+//!
+//! The quarter model is the one-inerter case of the airframe's solver
+//! ([`crate::airframe::friction::equivalent_damping`]): same describing function, same fixed
+//! point (test `airframe::friction::tests::quarter_model_is_the_one_inerter_case`: they agree
+//! to 1e-8). This one is kept because the algorithms differ: here the paper's own scalar
+//! iteration with Aitken's acceleration to a relative change of 1e-10, allocation-free, once
+//! per Monte Carlo sample; there a semismooth Newton method on n coupled inerters (default
+//! tolerance 1e-6, dense n × n work). Routing the quarter model through the general solver
+//! would move every quarter result in its last digits, which the quarter tests, the stored
+//! studies and the exact solver's starting guess ([`super::exact`]) depend on.
 
 use crate::physics::error::{Error, Result};
 use crate::physics::quarter::{LinearPhasors, QuarterCase};
