@@ -136,7 +136,7 @@ impl Mat {
         out
     }
 
-    /// Transpose.
+    /// A new matrix, the transpose of this one.
     pub fn transpose(&self) -> Mat {
         let mut out = Mat::zeros(self.cols, self.rows);
         for i in 0..self.rows {

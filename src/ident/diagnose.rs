@@ -48,7 +48,7 @@ impl Default for Options {
 /// A configuration's calibrated inertance. Field names are JSON keys.
 #[derive(Debug, Clone, Serialize)]
 pub struct ConfigInertance {
-    /// Name.
+    /// Configuration name, as campaign.toml gives it.
     pub name: String,
     /// Fitted inertance (kg).
     pub inertance_kg: f64,
@@ -88,7 +88,7 @@ pub struct EffectEvidence {
     pub validation_z: f64,
     /// NRMSE on the fitting recordings before and after adding it.
     pub nrmse_before: f64,
-    /// After.
+    /// NRMSE on the fitting recordings after adding it.
     pub nrmse_after: f64,
     /// Other effects that fitted as well (ΔBIC within 2): indistinguishable here.
     pub indistinguishable_from: Vec<&'static str>,
@@ -105,7 +105,7 @@ pub struct IdentifiedEffect {
     pub params: BTreeMap<&'static str, f64>,
     /// 95% intervals.
     pub ci95: BTreeMap<&'static str, [f64; 2]>,
-    /// Evidence.
+    /// Why the effect was added: ΔBIC, held-out checks and NRMSE before and after.
     pub evidence: EffectEvidence,
 }
 
@@ -146,7 +146,7 @@ pub struct FitSummary {
 /// Per-recording fit. Field names are JSON keys.
 #[derive(Debug, Clone, Serialize)]
 pub struct RecordingFit {
-    /// File.
+    /// Recording file name, as campaign.toml lists it.
     pub file: String,
     /// `fit` or `validation`.
     pub role: &'static str,

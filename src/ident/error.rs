@@ -12,7 +12,7 @@ pub enum Error {
     Read {
         /// The file.
         path: PathBuf,
-        /// Why.
+        /// The I/O error that stopped the read.
         source: std::io::Error,
     },
     /// campaign.toml is not valid TOML or has an unknown or mistyped key.

@@ -65,11 +65,11 @@ pub struct Unsupported {
 /// A non-fatal diagnostic.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Warning {
-    /// Where.
+    /// File and line of the card (or of the lexer problem).
     pub loc: Loc,
     /// Card name (empty for lexer warnings).
     pub card: String,
-    /// What.
+    /// What is wrong and what the reader did about it.
     pub message: String,
 }
 

@@ -51,7 +51,7 @@ pub struct Filter {
     pub name: String,
     /// Operator.
     pub op: Op,
-    /// Value.
+    /// Right-hand side the field is compared with.
     pub value: Value,
 }
 
@@ -191,14 +191,13 @@ mod tests {
         /// Whatever the text, parsing never panics, and SQL is only ever built from a known name.
         #[test]
         fn arbitrary_text_is_safe(text in ".{0,40}") {
-            if let Ok(f) = Filter::parse(&text) {
-                if let Ok(c) = f.to_sql(&["friction_n".into()], &["ratio_h1".into()]) {
+            if let Ok(f) = Filter::parse(&text)
+                && let Ok(c) = f.to_sql(&["friction_n".into()], &["ratio_h1".into()]) {
                     let fixed = ["json_extract(s.inputs, ?)", "json_extract(r.outputs, ?)", "COALESCE(r.status, 'pending')",
                         "s.sample_index", "r.wall_time_s"];
                     prop_assert!(fixed.iter().any(|column| c.sql == format!("{column} {} ?", f.op)), "{}", c.sql);
                     prop_assert!(c.json_path.is_none_or(|p| p == "$.\"friction_n\"" || p == "$.\"ratio_h1\""));
                 }
-            }
         }
     }
 }

@@ -51,7 +51,7 @@ pub enum Error {
         row: usize,
         /// Column index.
         col: usize,
-        /// The value.
+        /// The offending entry (NaN or infinite).
         value: f64,
     },
     /// A diagonal entry of M is negative, so M is not positive semi-definite.
@@ -59,7 +59,7 @@ pub enum Error {
     NegativeMass {
         /// DOF index.
         dof: usize,
-        /// The value.
+        /// The negative diagonal entry.
         value: f64,
     },
     /// K − σM stayed exactly singular after nudging the shift: typically a DOF with neither

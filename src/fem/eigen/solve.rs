@@ -134,7 +134,7 @@ pub struct Diagnostics {
     pub numeric_factorisation_time_s: f64,
     /// Wall time of the whole call, s.
     pub total_time_s: f64,
-    /// Outcome.
+    /// Why the solve stopped: every requested mode converged, or what fell short.
     pub termination: Termination,
     /// Method that gave the modes.
     pub method: Method,

@@ -8,7 +8,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `asymmetric_friction` law effect: a friction level that depends on the direction of motion.
 pub struct AsymmetricFriction;
 
 const PARAMS: &[Param] =

@@ -22,7 +22,7 @@ use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
-/// See the module docs.
+/// The `backlash` path effect: a dead band in the drive between the driven terminal and the device.
 pub struct Backlash;
 
 /// Contact modes (with the largest inertance, as fractions of the sampling rate) and the

@@ -6,7 +6,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `coulomb_friction` law effect: a constant friction level against the stroke velocity.
 pub struct CoulombFriction;
 
 const PARAMS: &[Param] = &[Param { name: "friction_n", lower: 0.0, upper: 1e7, log: false, dim: Dim::FORCE }];

@@ -7,7 +7,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `cubic_stiffness` law effect: a hardening or softening spring in parallel with the device.
 pub struct CubicStiffness;
 
 const PARAMS: &[Param] =

@@ -7,7 +7,7 @@ use super::super::motion::Motion;
 use super::{Effect, Param, Part, Scales};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `force_offset` sensor effect: a constant bias on the recorded force.
 pub struct ForceOffset;
 
 const PARAMS: &[Param] = &[Param { name: "offset_n", lower: -1e8, upper: 1e8, log: false, dim: Dim::FORCE }];

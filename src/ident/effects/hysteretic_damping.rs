@@ -7,7 +7,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `hysteretic_damping` law effect: a rate-independent (structural) loss.
 pub struct HystereticDamping;
 
 const PARAMS: &[Param] = &[Param { name: "h_n_per_m", lower: 0.0, upper: 1e13, log: false, dim: Dim::STIFFNESS }];

@@ -7,7 +7,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `load_dependent_friction` law effect: friction growing with the force the screw transmits.
 pub struct LoadDependentFriction;
 
 const PARAMS: &[Param] = &[Param { name: "mu", lower: 0.0, upper: 1.0, log: false, dim: Dim::NONE }];

@@ -6,7 +6,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `parasitic_stiffness` law effect: a linear spring in parallel with the device.
 pub struct ParasiticStiffness;
 
 const PARAMS: &[Param] = &[Param { name: "k_n_per_m", lower: -1e12, upper: 1e12, log: false, dim: Dim::STIFFNESS }];

@@ -20,7 +20,7 @@ use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
-/// See the module docs.
+/// The `rig_resonance` path effect: the measuring terminal's base moving on its mounts.
 pub struct RigResonance;
 
 /// Base masses the fit starts from, as fractions of the largest inertance.

@@ -11,7 +11,7 @@
 use super::{Effect, Param, Part, Scales, log_spaced};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `sensor_delay` sensor effect: the force channel lagging the displacement channel.
 pub struct SensorDelay;
 
 const PARAMS: &[Param] = &[Param { name: "delay_s", lower: 1e-4, upper: 1e5, log: true, dim: Dim::TIME }];

@@ -22,7 +22,7 @@ use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
-/// See the module docs.
+/// The `series_compliance` path effect: a spring and damper in series with the inertance.
 pub struct SeriesCompliance;
 
 /// Damping ratios (with the largest inertance) the joint damping starts from.

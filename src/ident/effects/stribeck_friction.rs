@@ -8,7 +8,7 @@
 use super::{Effect, Param, Part, Scales, State, log_spaced};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `stribeck_friction` law effect: static friction above the Coulomb level, decaying with speed.
 pub struct StribeckFriction;
 
 const PARAMS: &[Param] = &[

@@ -6,7 +6,7 @@
 use super::{Effect, Param, Part, Scales, State};
 use crate::ident::units::Dim;
 
-/// See the module docs.
+/// The `viscous_damping` law effect: a dashpot in parallel with the device.
 pub struct ViscousDamping;
 
 const PARAMS: &[Param] = &[Param { name: "c_ns_per_m", lower: 0.0, upper: 1e12, log: false, dim: Dim::DAMPING }];
