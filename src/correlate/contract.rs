@@ -331,13 +331,13 @@ pub fn load(dir: &Path, deck: &Deck) -> Result<TestSpec> {
     let (force_name, force_n) = unit(FORCE_UNITS, &raw.units.force, "force")?;
     let (_, length_m) = unit(LENGTH_UNITS, &raw.units.length, "length")?;
     let units = Units { accel_mps2, force_n, length_m, accel_name, force_name };
-    if let Some([lo, hi]) = raw.identification.band_hz {
-        if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
-            return Err(contract(
-                line_of("band_hz"),
-                format!("identification.band_hz = [{lo}, {hi}]: need 0 <= low < high"),
-            ));
-        }
+    if let Some([lo, hi]) = raw.identification.band_hz
+        && !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo)
+    {
+        return Err(contract(
+            line_of("band_hz"),
+            format!("identification.band_hz = [{lo}, {hi}]: need 0 <= low < high"),
+        ));
     }
     let max_order = raw.identification.max_order.unwrap_or(DEFAULT_MAX_ORDER);
     if !(4..=200).contains(&max_order) {
@@ -446,10 +446,10 @@ pub fn load(dir: &Path, deck: &Deck) -> Result<TestSpec> {
                 format!("dataset {}: overlap = {overlap}: need 0 <= overlap < 0.95", d.file),
             ));
         }
-        if let Some(l) = d.level_n {
-            if !(l.is_finite() && l > 0.0) {
-                return Err(contract(line_of(&d.file), format!("dataset {}: level_n = {l} must be > 0", d.file)));
-            }
+        if let Some(l) = d.level_n
+            && !(l.is_finite() && l > 0.0)
+        {
+            return Err(contract(line_of(&d.file), format!("dataset {}: level_n = {l} must be > 0", d.file)));
         }
         datasets.push(DatasetSpec {
             file: d.file.clone(),

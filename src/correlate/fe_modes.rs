@@ -76,12 +76,12 @@ pub fn solve(deck: &Deck, max_hz: f64, cache_dir: Option<&Path>) -> Result<FeMod
             "solved",
         ),
     };
-    if let Some(d) = &modes.diagnostics {
-        if let Termination::SturmMismatch { expected, found } = d.termination {
-            return Err(Error::Run(format!(
-                "FE modes below {max_hz} Hz: the Sturm count says {expected}, {found} were found; an incomplete mode set is not used"
-            )));
-        }
+    if let Some(d) = &modes.diagnostics
+        && let Termination::SturmMismatch { expected, found } = d.termination
+    {
+        return Err(Error::Run(format!(
+            "FE modes below {max_hz} Hz: the Sturm count says {expected}, {found} were found; an incomplete mode set is not used"
+        )));
     }
     Ok(FeModel { model, system, modes, source })
 }

@@ -213,37 +213,36 @@ fn load_uff(spec: &TestSpec, d: &DatasetSpec) -> Result<Dataset> {
                 format!("{}: the FRF denominator must be a force (13 or 9)", r.denominator.data_type),
             ));
         }
-        if k_power == 0 {
-            if let Some((name, _)) = unit_factor(accel_units(), &r.numerator.units) {
-                if name != spec.units.accel_name {
-                    return Err(Error::data(
-                        path,
-                        at(r),
-                        "record 9 field 6 (units label)",
-                        format!(
-                            "`{}` but {} declares units.acceleration = \"{}\" (mismatched units)",
-                            r.numerator.units,
-                            spec.toml_path.display(),
-                            spec.units.accel_name
-                        ),
-                    ));
-                }
-            }
+        if k_power == 0
+            && let Some((name, _)) = unit_factor(accel_units(), &r.numerator.units)
+            && name != spec.units.accel_name
+        {
+            return Err(Error::data(
+                path,
+                at(r),
+                "record 9 field 6 (units label)",
+                format!(
+                    "`{}` but {} declares units.acceleration = \"{}\" (mismatched units)",
+                    r.numerator.units,
+                    spec.toml_path.display(),
+                    spec.units.accel_name
+                ),
+            ));
         }
-        if let Some((name, _)) = unit_factor(force_units(), &r.denominator.units) {
-            if name != spec.units.force_name {
-                return Err(Error::data(
-                    path,
-                    at(r),
-                    "record 10 field 6 (units label)",
-                    format!(
-                        "`{}` but {} declares units.force = \"{}\" (mismatched units)",
-                        r.denominator.units,
-                        spec.toml_path.display(),
-                        spec.units.force_name
-                    ),
-                ));
-            }
+        if let Some((name, _)) = unit_factor(force_units(), &r.denominator.units)
+            && name != spec.units.force_name
+        {
+            return Err(Error::data(
+                path,
+                at(r),
+                "record 10 field 6 (units label)",
+                format!(
+                    "`{}` but {} declares units.force = \"{}\" (mismatched units)",
+                    r.denominator.units,
+                    spec.toml_path.display(),
+                    spec.units.force_name
+                ),
+            ));
         }
         if frfs.iter().any(|x| x.sensor == sensor && x.excitation == excitation) {
             return Err(Error::data(

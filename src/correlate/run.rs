@@ -233,10 +233,11 @@ fn candidates(
     // Regions the location step did not project (single connections).
     let mut extra: Vec<Region> = Vec::new();
     for c in &candidates {
-        if let Basis::RegionStiffness(r) | Basis::RegionMass(r) = &c.basis {
-            if !regions.iter().any(|x| x.name == r.name) && !extra.iter().any(|x| x.name == r.name) {
-                extra.push(r.clone());
-            }
+        if let Basis::RegionStiffness(r) | Basis::RegionMass(r) = &c.basis
+            && !regions.iter().any(|x| x.name == r.name)
+            && !extra.iter().any(|x| x.name == r.name)
+        {
+            extra.push(r.clone());
         }
     }
     let shapes = ctx.modes.shapes.as_ref();

@@ -8,7 +8,7 @@
 //! in the reduced space):
 //! $$ \partial\tilde\lambda_j = z_j^T(\partial\tilde K - \tilde\lambda_j\partial\tilde M)z_j,\quad
 //!    \partial z_j = \sum_{s\ne j} z_s\frac{z_s^T(\partial\tilde K-\tilde\lambda_j\partial\tilde M)z_j}{\tilde\lambda_j-\tilde\lambda_s}
-//!    - \tfrac12(z_j^T\partial\tilde Mz_j)\,z_j. $$
+//!    {}- \tfrac12(z_j^T\partial\tilde Mz_j)\,z_j. $$
 //! The residuals are, per pair, $(\tilde f_j - f_t)/\sigma_f$ with $\sigma_f$ the test frequency's
 //! standard deviation with a floor ([`super::changes::updating_sd_hz`]), and $(1-\mathrm{MAC})/\sigma_{MAC}$;
 //! a prior row $u_i/\sigma_{u,i}$ per parameter keeps them near "no change" (regularisation).

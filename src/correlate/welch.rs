@@ -231,7 +231,13 @@ mod tests {
     #[test]
     fn dependent_forces_and_short_records_are_errors() {
         let x: Vec<f64> = (0..8192).map(|k| ((k * 7919) % 101) as f64 - 50.0).collect();
-        let e = h1(1e-3, &[x.clone(), x.clone()], &[x.clone()], Welch { segment: 512, overlap: 0.5 }, [1.0, 100.0]);
+        let e = h1(
+            1e-3,
+            &[x.clone(), x.clone()],
+            std::slice::from_ref(&x),
+            Welch { segment: 512, overlap: 0.5 },
+            [1.0, 100.0],
+        );
         assert!(e.unwrap_err().contains("linearly dependent"));
         let e =
             h1(1e-3, &[x[..600].to_vec()], &[x[..600].to_vec()], Welch { segment: 512, overlap: 0.5 }, [1.0, 100.0]);

@@ -5,7 +5,7 @@
 //!
 //! **RBE2** (rigid link, exact): for dependent grid m of independent grid n, in basic,
 //! $u_m = u_n + \theta_n \times (x_m - x_n)$, $\theta_m = \theta_n$, i.e.
-//! $\begin{bmatrix}u_m\\\theta_m\end{bmatrix} = \begin{bmatrix}I & -[r]_\times\\ 0 & I\end{bmatrix}\begin{bmatrix}u_n\\\theta_n\end{bmatrix}$,
+//! $\begin{bmatrix}u_m\\\theta_m\end{bmatrix} = \begin{bmatrix}I & -\[r\]_\times\\ 0 & I\end{bmatrix}\begin{bmatrix}u_n\\\theta_n\end{bmatrix}$,
 //! $r = x_m - x_n$; in the CD frames $G_{cd} = B_m^T G B_n$, $B = \mathrm{diag}(T, T)$. The
 //! components CM of m are replaced by rows of $G_{cd}$ (eliminated exactly, not penalised).
 //!
@@ -13,7 +13,7 @@
 //! least-squares rigid fit of the weighted grids. For each independent grid i and each of
 //! its components c (in its CD frame), the rigid motion of the reference predicts
 //! $s_{ic}^T q$ with $q = [u_{ref}; \theta_{ref}]$ in basic and $s_{ic}^T$ the row c of
-//! $B_i^T \begin{bmatrix}I&-[r_i]_\times\\0&I\end{bmatrix}$, $r_i = x_i - x_{ref}$. Minimising
+//! $B_i^T \begin{bmatrix}I&-\[r_i\]_\times\\0&I\end{bmatrix}$, $r_i = x_i - x_{ref}$. Minimising
 //! $\sum w_{ic}(s_{ic}^T q - u_{ic})^2$ gives $q = A^{+} \sum w_{ic} s_{ic} u_{ic}$,
 //! $A = \sum w_{ic} s_{ic} s_{ic}^T$, with $w_{ic} = \text{WT}$ for translations and
 //! $\text{WT}\,L_c^2$ for rotations, $L_c$ = mean distance of the independent grids from the

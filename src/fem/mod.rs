@@ -1,14 +1,14 @@
 //! Finite-element model of a NASTRAN deck for modal analysis (nrev `src/fem/`).
 //!
 //! Pipeline, raw → resolved → assembled → solved:
-//! 1. [`resolve`]: `crate::nastran::Deck` (cards as written) → [`Model`]: grids indexed, positions
+//! 1. [`resolve()`]: `crate::nastran::Deck` (cards as written) → [`Model`]: grids indexed, positions
 //!    and displacement (CD) frames in basic, every reference checked ([`Error`] names the
 //!    card, its id and line).
 //! 2. [`assemble`]: element matrices ([`element`], basic frame) → CD frames → constraint
 //!    elimination ([`constraints`]: SPC/SPC1/GRID PS, RBE2 exact, RBE3 interpolation) →
 //!    faer `SparseColMat<usize, f64>` K and M on the analysis DOFs, then AUTOSPC
 //!    ([`assembly`]).
-//! 3. [`modes`]: the eigen crate's shift-invert Lanczos on (K, M), shapes expanded to all
+//! 3. [`modes()`]: the eigen crate's shift-invert Lanczos on (K, M), shapes expanded to all
 //!    grid DOFs, modal effective masses ([`modes::EffectiveMass`], NASTRAN MEFFMASS).
 //!
 //! Units: SI inside (m, kg, s, N, Pa); the deck is taken as consistent SI and
@@ -24,8 +24,6 @@
 //! I12), CQUAD4 (MITC4 + QM6 membrane), CTRIA3 (DKT + CST), CHEXA8 (incompatible modes),
 //! CPENTA6, CTETRA4, CONM2, CELAS1/CELAS2 (PELAS).
 #![allow(non_snake_case)]
-// `!(x > 0.0)` is used on purpose: it also rejects NaN from deck data.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod assembly;
 pub mod cards;

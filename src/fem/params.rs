@@ -16,7 +16,7 @@ pub enum MassChoice {
     Consistent,
 }
 
-/// Parameters of [`crate::fem::resolve`] and [`crate::fem::assemble`].
+/// Parameters of [`crate::fem::resolve()`] and [`crate::fem::assemble`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct Params {

@@ -122,7 +122,7 @@ fn r5_validation_decks_agree_with_mystran() {
         // Above MYSTRAN's last mode by more than the largest documented difference.
         let max = mystran.last().unwrap() * 1.05;
         let max = format!("{max}");
-        let args = vec![decks.join(&name).to_str().unwrap().to_string(), "--max-hz".into(), max, "--no-cache".into()];
+        let args = [decks.join(&name).to_str().unwrap().to_string(), "--max-hz".into(), max, "--no-cache".into()];
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let ours = modes_json(dir.path(), &args);
         let f: Vec<f64> = ours["frequencies_hz"]

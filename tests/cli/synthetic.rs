@@ -67,7 +67,7 @@ pub fn draw(name: &'static str, rng: &mut ChaCha8Rng, friction_n: f64) -> Hidden
         }
         "sensor_delay" => vec![("delay_s", uniform(rng, 3e-4, 1.5e-3))],
         "force_offset" => {
-            vec![("offset_n", uniform(rng, 30.0, 80.0) * if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 })]
+            vec![("offset_n", uniform(rng, 30.0, 80.0) * if rng.next_u64().is_multiple_of(2) { 1.0 } else { -1.0 })]
         }
         "cubic_stiffness" => vec![("k3_n_per_m3", uniform(rng, 5e11, 1.5e12))],
         other => panic!("no generator for {other}"),

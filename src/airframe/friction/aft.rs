@@ -2,8 +2,6 @@
 //! period split at the exact crossings of $v = \pm\varepsilon$ and each piece integrated in
 //! closed form (see [`super::harmonic`]).
 
-#![allow(clippy::needless_range_loop)] // dense kernels index several arrays in step
-
 use num_complex::Complex64;
 use std::f64::consts::PI;
 

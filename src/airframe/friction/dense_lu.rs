@@ -2,8 +2,6 @@
 //! the friction solvers' systems have a few unknowns per inerter and are solved thousands of
 //! times per sample, where a general dense solver's allocation dominates.
 
-#![allow(clippy::needless_range_loop)] // dense kernels index several arrays in step
-
 use num_complex::Complex64;
 
 pub(super) trait Scalar:

@@ -40,8 +40,6 @@
 //! Gibbs oscillations of $v$ about zero, so the stick fraction (share of the period with
 //! $|v_i| \le$ [`HarmonicParams::stick_velocity_ratio`]$\,V_i$) is an indicator.
 
-#![allow(clippy::needless_range_loop)] // dense kernels index several arrays in step
-
 use super::aft::Aft;
 use super::dense_lu::{lu_factor, lu_solve};
 use super::equivalent::{EquivalentParams, EquivalentSolution, equivalent_damping_block};

@@ -68,7 +68,7 @@ impl Default for EigenParams {
             nd_shift_fraction: 1e-8,
             shift_nudge: 1e-6,
             n_threads: 0,
-            seed: 0x5EED_0F_E16E,
+            seed: 0x005E_ED0F_E16E,
             rigid_body_max_hz: 1e-2,
             dense_max_dof: 3000,
             parallel_step_kernels: false,

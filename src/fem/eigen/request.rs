@@ -37,20 +37,20 @@ impl ModeRequest {
     pub(crate) fn resolve(&self) -> Result<ResolvedRequest, Error> {
         let bad = |reason: String| Err(Error::InvalidRequest { reason });
         let to_lambda = |f_hz: f64| (2.0 * std::f64::consts::PI * f_hz).powi(2);
-        if let Some(f) = self.f_min_hz {
-            if !f.is_finite() || f < 0.0 {
-                return bad(format!("f_min_hz = {f} must be finite and >= 0"));
-            }
+        if let Some(f) = self.f_min_hz
+            && (!f.is_finite() || f < 0.0)
+        {
+            return bad(format!("f_min_hz = {f} must be finite and >= 0"));
         }
-        if let Some(f) = self.f_max_hz {
-            if !f.is_finite() || f <= 0.0 {
-                return bad(format!("f_max_hz = {f} must be finite and > 0"));
-            }
+        if let Some(f) = self.f_max_hz
+            && (!f.is_finite() || f <= 0.0)
+        {
+            return bad(format!("f_max_hz = {f} must be finite and > 0"));
         }
-        if let (Some(lo), Some(hi)) = (self.f_min_hz, self.f_max_hz) {
-            if lo >= hi {
-                return bad(format!("f_min_hz = {lo} must be below f_max_hz = {hi}"));
-            }
+        if let (Some(lo), Some(hi)) = (self.f_min_hz, self.f_max_hz)
+            && lo >= hi
+        {
+            return bad(format!("f_min_hz = {lo} must be below f_max_hz = {hi}"));
         }
         if self.n_modes == Some(0) {
             return bad("n_modes = 0".into());

@@ -20,7 +20,7 @@
 //! **Mass**, $\bar m = \rho A + \text{NSM}$ per length: lumped $\bar m L/2$ on each end's
 //! translations (no rotary inertia, as NASTRAN's lumped bar mass); consistent = the cubic
 //! Hermite (Euler–Bernoulli) mass $\frac{\bar m L}{420}[156, 22L, 54, -13L; \dots]$ in both planes,
-//! $\frac{\bar m L}{6}[2,1;1,2]$ axially, and torsional inertia $\frac{\rho (I_1+I_2) L}{6}[2,1;1,2]$.
+//! $\frac{\bar m L}{6}\[2,1;1,2\]$ axially, and torsional inertia $\frac{\rho (I_1+I_2) L}{6}\[2,1;1,2\]$.
 //! Shear deformation is not included in the consistent mass.
 //!
 //! **Offsets** are rigid links: $u_{end} = u_{grid} + \theta_{grid} \times w$, applied to both K and M.

@@ -2,9 +2,9 @@
 //!
 //! With the mass $m$ at $x_{cg} = x_{grid} + e$ and inertia tensor $I_{cg}$ about the centre
 //! of gravity (both resolved to basic by the caller from CID), the rigid link
-//! $u_{cg} = u + \theta\times e = R\,[u;\theta]$, $R = [I, -[e]_\times; 0, I]$ gives the
+//! $u_{cg} = u + \theta\times e = R\,[u;\theta]$, $R = [I, -\[e\]_\times; 0, I]$ gives the
 //! 6×6 grid mass $M = R^T\,\mathrm{diag}(mI_3, I_{cg})\,R$, i.e. translational mass $m$,
-//! coupling $m[e]_\times$ and rotary inertia $I_{cg} + m([e]^T_\times[e]_\times)$ (parallel axes).
+//! coupling $m\[e\]_\times$ and rotary inertia $I_{cg} + m(\[e\]^T_\times\[e\]_\times)$ (parallel axes).
 //!
 //! The QRG inertia fields are $I_{11}, I_{21}, I_{22}, I_{31}, I_{32}, I_{33}$ with the tensor
 //! $\begin{bmatrix}I_{11}&-I_{21}&-I_{31}\\-I_{21}&I_{22}&-I_{32}\\-I_{31}&-I_{32}&I_{33}\end{bmatrix}$
