@@ -286,13 +286,13 @@ fn read_recording(path: &Path, file: &str, config: &str, columns: &Columns) -> R
             if v.is_finite() { Ok(v) } else { Err(bad(row, format!("`{what}` is {v}"))) }
         };
         let time = get(it, &columns.time)? * columns.time_scale;
-        if let Some(&last) = t.last() {
-            if time <= last {
-                return Err(bad(
-                    row,
-                    format!("time {time} s does not increase (previous {last} s): duplicated or unsorted rows"),
-                ));
-            }
+        if let Some(&last) = t.last()
+            && time <= last
+        {
+            return Err(bad(
+                row,
+                format!("time {time} s does not increase (previous {last} s): duplicated or unsorted rows"),
+            ));
         }
         t.push(time);
         x.push(get(ix, &columns.displacement)? * columns.displacement_scale);

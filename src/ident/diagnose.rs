@@ -536,12 +536,12 @@ pub fn diagnose(campaign_si: &Campaign, options: Options) -> Result<(Diagnosis, 
             reduced_effects.remove(k);
             let mut reduced_start = current.params.clone();
             reduced_start.effects.remove(k);
-            if let Some(reduced) = fit(&data, &reduced_effects, &reduced_start) {
-                if !compare(&current, &reduced).better {
-                    let name = current.effects[k].name();
-                    added.retain(|a| a.0 != name);
-                    current = reduced;
-                }
+            if let Some(reduced) = fit(&data, &reduced_effects, &reduced_start)
+                && !compare(&current, &reduced).better
+            {
+                let name = current.effects[k].name();
+                added.retain(|a| a.0 != name);
+                current = reduced;
             }
         }
     }

@@ -315,10 +315,10 @@ pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Optio
     screened.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<lm::Fit> = None;
     for (_, start) in screened.into_iter().take(REFINED_STARTS) {
-        if let Some(candidate) = lm::minimize(&f, &start, &space, MAX_ITERATIONS) {
-            if best.as_ref().is_none_or(|b| candidate.rss < b.rss) {
-                best = Some(candidate);
-            }
+        if let Some(candidate) = lm::minimize(&f, &start, &space, MAX_ITERATIONS)
+            && best.as_ref().is_none_or(|b| candidate.rss < b.rss)
+        {
+            best = Some(candidate);
         }
     }
     let best = best?;
