@@ -128,7 +128,13 @@ fn r6_airframe_study_is_reproducible_and_reported() {
     assert!(rows.iter().all(|r| r["outputs"]["ratio_nonlinear"].as_f64().unwrap() > 0.0));
     // An edited deck is a different study.
     let mut deck = std::fs::read_to_string(dir.path().join("small.bdf")).unwrap();
-    deck = deck.replacen("CONM2   3       3               800.", "CONM2   3       3               810.", 1);
+    // CONM2 3 (the gearbox, 800 kg): its mass, field 4, to 810 kg, however the fields are aligned.
+    let field = |l: &str, k: usize| l.get(8 * k..(8 * k + 8).min(l.len())).unwrap_or("").trim().to_string();
+    let line = deck.lines().find(|l| field(l, 0) == "CONM2" && field(l, 1) == "3").unwrap().to_string();
+    assert_eq!(nrev::nastran::parse_real(&field(&line, 4)), Some(800.0), "{line}");
+    let padded = format!("{line:<40}");
+    let edited = format!("{}{:>8}{}", &padded[..32], "810.", &padded[40..]).trim_end().to_string();
+    deck = deck.replacen(&line, &edited, 1);
     std::fs::write(dir.path().join("small.bdf"), deck).unwrap();
     let out = run_in(dir.path(), &["run", job.to_str().unwrap(), "--db", "one.sqlite"]);
     assert_eq!(out.status.code(), Some(2), "a changed deck must not resume the old study: {}", stderr(&out));

@@ -25,12 +25,20 @@ fn grid_positions(text: &str) -> std::collections::BTreeMap<u32, [f64; 3]> {
         .collect()
 }
 
-/// Replaces small-field `k` (1-based) of the first card line that starts with `prefix`.
-fn set_field(text: &str, prefix: &str, k: usize, value: &str) -> String {
+/// Whether small-field line `l` starts card `card` ("NAME ID"): its first two fields, trimmed,
+/// are the name and the id, however the fields are aligned.
+fn is_card(l: &str, card: &str) -> bool {
+    let field = |k: usize| l.get(8 * k..(8 * k + 8).min(l.len())).unwrap_or("").trim();
+    let mut want = card.split_whitespace();
+    want.next() == Some(field(0)) && want.next() == Some(field(1))
+}
+
+/// Replaces small-field `k` (1-based) of the first line of card `card` ("NAME ID").
+fn set_field(text: &str, card: &str, k: usize, value: &str) -> String {
     let mut done = false;
     text.lines()
         .map(|l| {
-            if !done && l.starts_with(prefix) {
+            if !done && is_card(l, card) {
                 done = true;
                 let mut s = format!("{l:<80}");
                 s.replace_range(8 * k..8 * k + 8, &format!("{value:<8}"));
@@ -87,9 +95,9 @@ fn cases(nominal: &str) -> Vec<Case> {
     let mut joint_deck = nominal.to_string();
     let cards = "MAT1    9002    1.775+10        .33     2800.\nPSHELL  9002    9002    .0012   9002    1.      9002\n";
     for id in &joint {
-        let prefix = format!("CQUAD4  {id:<8}");
-        let prefix3 = format!("CTRIA3  {id:<8}");
-        joint_deck = set_field(&joint_deck, if joint_deck.contains(&prefix) { &prefix } else { &prefix3 }, 2, "9002");
+        let quad = format!("CQUAD4 {id}");
+        let card = if joint_deck.lines().any(|l| is_card(l, &quad)) { quad } else { format!("CTRIA3 {id}") };
+        joint_deck = set_field(&joint_deck, &card, 2, "9002");
     }
     joint_deck = append(&joint_deck, cards);
     // The boom grid nearest x = 10 m, top: the missing mass.
@@ -108,7 +116,7 @@ fn cases(nominal: &str) -> Vec<Case> {
         Case { name: "unchanged", truth: nominal.to_string(), expected: None, layout: layout.clone() },
         Case {
             name: "softer strut (CROD 13 area x 0.3)",
-            truth: append(&set_field(nominal, "CROD    13", 2, "9001"), "PROD    9001    2       2.3608-5\n"),
+            truth: append(&set_field(nominal, "CROD 13", 2, "9001"), "PROD    9001    2       2.3608-5\n"),
             expected: Some((
                 "flexible_joint",
                 Box::new(move |c| {
@@ -148,8 +156,8 @@ fn cases(nominal: &str) -> Vec<Case> {
             name: "stiffer floor (PSHELL 3 E x 1.5)",
             truth: append(
                 &set_field(
-                    &set_field(&set_field(nominal, "PSHELL  3", 2, "9003"), "PSHELL  3", 4, "9003"),
-                    "PSHELL  3",
+                    &set_field(&set_field(nominal, "PSHELL 3", 2, "9003"), "PSHELL 3", 4, "9003"),
+                    "PSHELL 3",
                     6,
                     "9003",
                 ),
