@@ -17,13 +17,12 @@
 //! is crossed, then overshoots. Symplectic sub-steps resolve the
 //! contact mode ([`Motion::substeps`]).
 
-use super::super::device::{Law, friction_step};
 use super::super::motion::Motion;
-use super::{Effect, Param, Part, Scales, State, log_spaced};
+use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
-/// See the module docs.
+/// The `backlash` path effect: a dead band in the drive between the driven terminal and the device.
 pub struct Backlash;
 
 /// Contact modes (with the largest inertance, as fractions of the sampling rate) and the
