@@ -1,4 +1,4 @@
-//! Exceedance probabilities $P[Y > y_0]$ per group with 95% intervals, and how the
+//! Exceedance probabilities $P\[Y > y_0\]$ per group with 95% intervals, and how the
 //! estimate converges as samples accumulate (in sample order).
 
 use super::intervals::{Z95, clopper_pearson, wilson};

@@ -1,6 +1,6 @@
 //! A study's samples and results as one polars [`DataFrame`]: `sample_index`, `status`,
 //! one `f64` column per input, one nullable `f64` column per output (except outputs that
-//! echo an input of the same name), `error`, `wall_time_s`. Written to CSV or Parquet by [`write`].
+//! echo an input of the same name), `error`, `wall_time_s`. Written to CSV or Parquet by [`write()`].
 
 use crate::store::{ResultRow, StudyRow};
 use polars::prelude::*;

@@ -1,6 +1,6 @@
 //! Confidence intervals for probabilities estimated from samples.
 //!
-//! An exceedance probability $P[Y > y_0]$ estimated as $\hat p = k/n$ from $n$
+//! An exceedance probability $P\[Y > y_0\]$ estimated as $\hat p = k/n$ from $n$
 //! independent samples is reported with
 //!
 //! - the **Wilson score** interval (the default: good coverage for small $k$),
