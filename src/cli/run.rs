@@ -49,6 +49,18 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     runtime()?.block_on(async {
         let mut store = open_store(&args.db).await?;
         let study = find_or_create(&mut store, &spec, &plan, shard, &args.db).await?;
+        // Results go under the stored study's output names: a study stored by an older
+        // nrev keeps its own list even when the model has gained outputs since.
+        let info = spec.model_info();
+        if let Some(gone) = study.output_names.iter().find(|n| !info.outputs.iter().any(|d| d.name == n.as_str())) {
+            return Err(Failure::input(anyhow::anyhow!(
+                "study `{}` in {} stores output `{gone}`, which this nrev's {} model no longer produces; \
+                 resume it with the nrev version stored with the study, or start a new study",
+                study.name,
+                args.db.display(),
+                info.name
+            )));
+        }
         let status = store.status(study.id).await.map_err(Failure::runtime)?;
         if status.pending == 0 {
             println!(
@@ -70,7 +82,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         if let Some(note) = prepared.note.filter(|_| !args.quiet) {
             eprintln!("{note}");
         }
-        let model = SampleModel::new(&spec.model, prepared.evaluator, &plan.names, &spec.outputs);
+        let model = SampleModel::new(&spec.model, prepared.evaluator, &plan.names, &study.output_names);
         let started = Instant::now();
         let progress = Progress::new(&study.name, work.len() as u64, args.quiet);
         let (tx, rx) = tokio::sync::mpsc::unbounded_channel::<SampleResult>();

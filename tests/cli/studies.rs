@@ -229,3 +229,49 @@ fn r3_sigkill_then_resume_equals_an_uninterrupted_run() {
     assert!(clean.status.success());
     assert_eq!(results(dir.path(), "killed.sqlite", "big"), results(dir.path(), "clean.sqlite", "big"));
 }
+
+/// Rewrite a stored study as an older nrev would have left it: its own output list, and
+/// the samples from `pending_from` on not yet computed.
+fn age_study(db: &Path, output_names: &[&str], pending_from: u64) {
+    let url = format!("sqlite://{}", db.display());
+    let names = serde_json::to_string(output_names).unwrap();
+    tokio::runtime::Builder::new_current_thread().build().unwrap().block_on(async {
+        use sqlx::Connection;
+        let mut c = sqlx::SqliteConnection::connect(&url).await.unwrap();
+        sqlx::query("UPDATE studies SET output_names = ?").bind(&names).execute(&mut c).await.unwrap();
+        sqlx::query("DELETE FROM results WHERE sample_index >= ?")
+            .bind(pending_from as i64)
+            .execute(&mut c)
+            .await
+            .unwrap();
+        c.close().await.unwrap();
+    });
+}
+
+/// A study stored before its model gained or reordered outputs resumes under its own
+/// output names (by name, not by position); one whose output no longer exists is refused.
+#[test]
+fn r16_resume_keeps_the_stored_output_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = write_job(dir.path(), "small.toml", SMALL_JOB);
+    let job = job.to_str().unwrap();
+    assert!(run_in(dir.path(), &["run", job, "--quiet"]).status.success());
+    let full = results(dir.path(), "nrev.sqlite", "small");
+    // Two outputs, in an order no model declares them in.
+    age_study(&dir.path().join("nrev.sqlite"), &["ratio_h1", "pole_hz"], 25);
+    let resumed = run_in(dir.path(), &["run", job, "--quiet"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let rows = results(dir.path(), "nrev.sqlite", "small");
+    assert_eq!(rows.len(), full.len());
+    for (row, reference) in rows.iter().zip(&full).skip(25) {
+        let outputs = row["outputs"].as_object().unwrap();
+        assert_eq!(outputs.len(), 2, "{row}");
+        for name in ["ratio_h1", "pole_hz"] {
+            assert_eq!(outputs[name], reference["outputs"][name], "sample {}: {name}", row["sample_index"]);
+        }
+    }
+    age_study(&dir.path().join("nrev.sqlite"), &["ratio_h1", "no_such_output"], 30);
+    let refused = run_in(dir.path(), &["run", job, "--quiet"]);
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    assert!(stderr(&refused).contains("stores output `no_such_output`"), "{}", stderr(&refused));
+}

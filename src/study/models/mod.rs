@@ -393,7 +393,7 @@ impl SampleModel {
     /// Bundle a prepared model of `spec` with a study's input order and kept outputs.
     ///
     /// # Panics
-    /// If a kept output is not an output of the model (the job reader checks them).
+    /// If a kept output is not an output of the model (the job reader and `nrev run` check them).
     #[track_caller]
     pub fn new(spec: &ModelSpec, evaluator: Arc<dyn Evaluate>, input_names: &[String], kept: &[String]) -> Self {
         let info = spec.info();
