@@ -2,7 +2,9 @@
 //! 15 no-disc friction tests below 1 Hz, 36 disc tests 1–20 Hz, 2 kHz) with hidden
 //! viscous damping and a force offset.
 //!
-//! Target (issue 8): under 60 s on 2 cores. Plain harness: `cargo bench --bench diagnose`.
+//! Target (issue 8): under 60 s on 2 cores. Plain harness: `cargo bench --bench diagnose`;
+//! `cargo bench --bench diagnose -- small` times the reduced layout of the blind suite
+//! (26 recordings) instead, for quick comparisons.
 
 #[path = "../tests/cli/synthetic.rs"]
 #[allow(dead_code)]
@@ -12,7 +14,8 @@ use std::time::Instant;
 
 fn main() -> anyhow::Result<()> {
     let dir = tempfile::tempdir()?;
-    synthetic::write(dir.path(), 42, &["viscous_damping", "force_offset"], true);
+    let full = !std::env::args().any(|a| a == "small");
+    synthetic::write(dir.path(), 42, &["viscous_damping", "force_offset"], full);
     let campaign = nrev::ident::campaign::load(dir.path())?;
     let clock = Instant::now();
     let (diagnosis, _) = nrev::ident::diagnose::diagnose(&campaign, Default::default())?;

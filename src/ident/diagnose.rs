@@ -25,7 +25,7 @@ use super::effects::{Effect, LIBRARY, Part, Scales};
 use super::error::{Error, Result};
 use super::location::{Location, locate_residuals};
 use super::motion::Motion;
-use super::selection::{Data, Evidence, Fitted, admissible, compare, fit};
+use super::selection::{Data, Evidence, Fitted, admissible, compare, fit, fit_against};
 use super::signal::{Kinematics, Method, kinematics};
 use super::units::{Dim, Units};
 use serde::Serialize;
@@ -499,7 +499,7 @@ pub fn diagnose(campaign_si: &Campaign, options: Options) -> Result<(Diagnosis, 
                 start.effects.push(previous.clone());
             }
             let clock = std::time::Instant::now();
-            if let Some(f) = fit(&data, &effects, &start) {
+            if let Some(f) = fit_against(&data, &effects, &start, current.rss_fit) {
                 if let Some(p) = f.params.effects.last() {
                     last_fit.insert(effect.name(), p.clone());
                 }

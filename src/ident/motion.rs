@@ -130,20 +130,19 @@ impl Motion {
     /// Terminal displacement and velocity at fraction `theta` ∈ [0, 1] of the interval
     /// from sample `i` to `i + 1` (cubic Hermite).
     pub fn terminal_at(&self, i: usize, theta: f64) -> (f64, f64) {
+        self.terminal_with(i, &Hermite::at(theta))
+    }
+
+    /// [`Motion::terminal_at`] with the interpolation weights of its fraction computed
+    /// once (a sub-step loop visits the same fractions in every interval).
+    #[inline]
+    pub fn terminal_with(&self, i: usize, w: &Hermite) -> (f64, f64) {
         let j = (i + 1).min(self.len() - 1);
         let h = self.time_s[j] - self.time_s[i];
         let (x0, x1, v0, v1) =
             (self.displacement_m[i], self.displacement_m[j], self.velocity_mps[i], self.velocity_mps[j]);
-        let (t, t2, t3) = (theta, theta * theta, theta * theta * theta);
-        let x = (2.0 * t3 - 3.0 * t2 + 1.0) * x0
-            + (t3 - 2.0 * t2 + t) * h * v0
-            + (-2.0 * t3 + 3.0 * t2) * x1
-            + (t3 - t2) * h * v1;
-        let v = if h > 0.0 {
-            ((6.0 * t2 - 6.0 * t) * (x0 - x1)) / h + (3.0 * t2 - 4.0 * t + 1.0) * v0 + (3.0 * t2 - 2.0 * t) * v1
-        } else {
-            v0
-        };
+        let x = w.x[0] * x0 + w.x[1] * h * v0 + w.x[2] * x1 + w.x[3] * h * v1;
+        let v = if h > 0.0 { (w.v[0] * (x0 - x1)) / h + w.v[1] * v0 + w.v[2] * v1 } else { v0 };
         (x, v)
     }
 
@@ -175,6 +174,32 @@ impl Motion {
     pub fn substeps(&self, omega_rad_s: f64) -> Option<usize> {
         let n = (omega_rad_s * self.dt_s / 0.1).ceil();
         (n <= 64.0).then(|| (n as usize).max(8))
+    }
+}
+
+/// Weights of the cubic Hermite interpolation at one fraction θ of a sample interval:
+/// displacement $h_{00}, h_{10}, h_{01}, h_{11}$ (the velocity ones multiplied by the
+/// interval), velocity $6\theta^2 - 6\theta$ (on $(x_0 - x_1)/h$), $3\theta^2 - 4\theta + 1$,
+/// $3\theta^2 - 2\theta$.
+#[derive(Debug, Clone, Copy)]
+pub struct Hermite {
+    x: [f64; 4],
+    v: [f64; 3],
+}
+
+impl Hermite {
+    /// The weights at `theta`.
+    pub fn at(theta: f64) -> Self {
+        let (t, t2, t3) = (theta, theta * theta, theta * theta * theta);
+        Hermite {
+            x: [2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2],
+            v: [6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, 3.0 * t2 - 2.0 * t],
+        }
+    }
+
+    /// The weights at the ends of `n_sub` equal sub-steps, θ = s/n for s = 1…n.
+    pub fn substeps(n_sub: usize) -> Vec<Self> {
+        (1..=n_sub).map(|s| Hermite::at(s as f64 / n_sub as f64)).collect()
     }
 }
 

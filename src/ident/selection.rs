@@ -6,7 +6,11 @@
 //! *fitting* recordings, $s_r$ the RMS force of recording $r$ (so a friction test counts
 //! as much as a 20 Hz test), by [`crate::numeric::levenberg_marquardt`] from several starts.
 //! Dynamic effects are fitted by simulating them ([`super::device::predict`]). Each
-//! effect proposes a grid of starts; all are evaluated and the best two refined.
+//! effect proposes a grid of starts; all are evaluated and the best two refined. A
+//! candidate that must beat a model and is still worse than it after
+//! [`GIVE_UP_ITERATIONS`] stops there. Within a fit every recording's residuals are
+//! memoised by the parameters it depends on ([`Memo`]), so the Jacobian column of one
+//! configuration's inertance simulates only that configuration's recordings.
 //!
 //! **Noise.** Residuals of a recording are correlated in time; with $\rho$ their pooled
 //! lag-1 autocorrelation, the effective number of independent samples is
@@ -44,6 +48,14 @@ const REFINED_STARTS: usize = 2;
 
 /// Iterations per refinement.
 const MAX_ITERATIONS: usize = 40;
+
+/// Iterations after which a candidate's refinement stops if it still fits worse than the
+/// model it must beat ([`fit_against`]). Where the effect is there, the model it extends
+/// leaves it unexplained, and Levenberg–Marquardt passes that model's RSS within a few
+/// iterations; one still above it after 12 sits in another basin (a path effect whose
+/// mode rings where the data do not), and the rest of its 40 iterations crawl at high
+/// damping, each costing a simulation per parameter.
+const GIVE_UP_ITERATIONS: usize = 12;
 
 /// Required fall of the BIC.
 pub const BIC_THRESHOLD: f64 = 10.0;
@@ -210,17 +222,70 @@ impl Layout {
     }
 }
 
-/// Weighted residuals of `motions` under a model, concatenated, with the lag-1 products
-/// needed for the autocorrelation.
+/// Weighted residuals of one recording under a model.
+fn recording_residuals(effects: &[&dyn Effect], params: &Params, m: &Motion) -> Vec<f64> {
+    let mut predicted = Vec::new();
+    predict(effects, params, m, &mut predicted);
+    m.scored.iter().map(|&i| (m.output[i] - predicted[i]) / m.output_spread).collect()
+}
+
+/// Weighted residuals of `motions` under a model, one sequence per recording.
 fn residuals(effects: &[&dyn Effect], params: &Params, motions: &[Motion]) -> Vec<Vec<f64>> {
-    motions
-        .par_iter()
-        .map(|m| {
-            let mut predicted = Vec::new();
-            predict(effects, params, m, &mut predicted);
-            m.scored.iter().map(|&i| (m.output[i] - predicted[i]) / m.output_spread).collect()
-        })
-        .collect()
+    motions.par_iter().map(|m| recording_residuals(effects, params, m)).collect()
+}
+
+/// Evaluations kept per recording by [`Memo`]: enough for every Jacobian column of a
+/// model (each perturbs one parameter) and the point they are taken at.
+const MEMO_ENTRIES: usize = 16;
+
+/// The residuals of each recording at the last few parameter sets it was evaluated at,
+/// keyed by the bits of the parameters that recording depends on: its configuration's
+/// inertance, the Coulomb level and the effects' parameters. A Jacobian column that
+/// perturbs one configuration's inertance leaves every other configuration's recordings
+/// where they were, and those are read back instead of simulated again. Exact: a hit
+/// returns the very numbers a new evaluation would.
+struct Memo {
+    recordings: Vec<std::sync::Mutex<Vec<(Vec<u64>, std::sync::Arc<Vec<f64>>)>>>,
+}
+
+impl Memo {
+    fn new(n_recordings: usize) -> Self {
+        Memo { recordings: (0..n_recordings).map(|_| std::sync::Mutex::new(Vec::new())).collect() }
+    }
+
+    fn key(params: &Params, m: &Motion) -> Vec<u64> {
+        std::iter::once(params.inertance_kg[m.config])
+            .chain([params.coulomb_n])
+            .chain(params.effects.iter().flatten().copied())
+            .map(f64::to_bits)
+            .collect()
+    }
+
+    /// Residuals of every recording, from the memo where the parameters it depends on
+    /// were seen before (most recently used first).
+    fn residuals(&self, effects: &[&dyn Effect], params: &Params, motions: &[Motion]) -> Vec<std::sync::Arc<Vec<f64>>> {
+        motions
+            .par_iter()
+            .zip(&self.recordings)
+            .map(|(m, slot)| {
+                let key = Self::key(params, m);
+                {
+                    let mut entries = slot.lock().unwrap_or_else(|e| e.into_inner());
+                    if let Some(at) = entries.iter().position(|(k, _)| *k == key) {
+                        let hit = entries.remove(at);
+                        let value = hit.1.clone();
+                        entries.insert(0, hit);
+                        return value;
+                    }
+                }
+                let value = std::sync::Arc::new(recording_residuals(effects, params, m));
+                let mut entries = slot.lock().unwrap_or_else(|e| e.into_inner());
+                entries.insert(0, (key, value.clone()));
+                entries.truncate(MEMO_ENTRIES);
+                value
+            })
+            .collect()
+    }
 }
 
 /// RSS, count and effective count of per-recording residual sequences.
@@ -244,6 +309,14 @@ fn finite_or_huge(values: &mut [f64]) {
 /// Fit `effects` on top of `base` (whose parameters are the starting point for the
 /// shared ones and for effects already in it), trying each effect's starts.
 pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Option<Fitted> {
+    fit_against(data, effects, base, f64::INFINITY)
+}
+
+/// [`fit`] for a candidate that must beat a model of weighted RSS `to_beat` on the
+/// fitting recordings: a refinement still above it after [`GIVE_UP_ITERATIONS`] stops
+/// there (it cannot win: the rule wants the RSS well below), and the fit is returned as
+/// far as it got.
+pub fn fit_against(data: &Data, effects: &[&'static dyn Effect], base: &Params, to_beat: f64) -> Option<Fitted> {
     let layout = Layout {
         n_configs: data.n_configs,
         coulomb: data.coulomb_nominal,
@@ -289,11 +362,12 @@ pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Optio
         };
         starts = starts.iter().flat_map(|s| options.iter().map(move |o| [s.clone(), o.clone()].concat())).collect();
     }
+    let memo = Memo::new(data.fit.len());
     let f = |z: &[f64], out: &mut Vec<f64>| {
         let params = layout.unflatten(&to_physical(z));
         out.clear();
-        for r in residuals(effects, &params, &data.fit) {
-            out.extend(r);
+        for r in memo.residuals(effects, &params, &data.fit) {
+            out.extend(r.iter());
         }
         finite_or_huge(out);
     };
@@ -315,7 +389,12 @@ pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Optio
     screened.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<lm::Fit> = None;
     for (_, start) in screened.into_iter().take(REFINED_STARTS) {
-        if let Some(candidate) = lm::minimize(&f, &start, &space, MAX_ITERATIONS) {
+        let mut stop = lm::Stop::after(MAX_ITERATIONS);
+        if to_beat.is_finite() {
+            stop = stop.with_give_up(GIVE_UP_ITERATIONS, to_beat);
+        }
+        let refined = lm::minimize_with(&f, &start, &space, &stop);
+        if let Some(candidate) = refined {
             if best.as_ref().is_none_or(|b| candidate.rss < b.rss) {
                 best = Some(candidate);
             }
@@ -324,7 +403,8 @@ pub fn fit(data: &Data, effects: &[&'static dyn Effect], base: &Params) -> Optio
     let best = best?;
     let params = layout.unflatten(&to_physical(&best.params));
     let n_params = layout.len();
-    let fit_residuals = residuals(effects, &params, &data.fit);
+    let fit_residuals: Vec<Vec<f64>> =
+        memo.residuals(effects, &params, &data.fit).into_iter().map(|r| r.as_ref().clone()).collect();
     let (rss_fit, n_fit, n_eff_fit) = summarise(&fit_residuals, n_params);
     let validation_residuals = residuals(effects, &params, &data.validation);
     let (rss_validation, n_validation, n_eff_validation) = summarise(&validation_residuals, 0);

@@ -8,7 +8,9 @@
 //! $10^{-5}\max(|z_j|, 1)$ (the residuals of friction models are only piecewise smooth, so
 //! smaller steps measure round-off), its columns evaluated in parallel. Steps are clipped
 //! to the bounds; $\lambda$ falls ×3 on success and rises ×4 on failure. It stops when a
-//! step lowers $\|r\|^2$ by less than $10^{-10}$ relative, or after `max_iterations`.
+//! step lowers $\|r\|^2$ by less than $10^{-10}$ relative, or after `max_iterations`
+//! ([`minimize_with`]: other limits, and giving up when a fit has not reached a given
+//! value after some iterations).
 //!
 //! The covariance factor returned is $(J^TJ)^{-1}$ in the original units, at the optimum:
 //! the caller scales it by its noise variance.
@@ -75,9 +77,40 @@ fn normal_equations(columns: &[Vec<f64>], r: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>
     (a, g)
 }
 
+/// When [`minimize_with`] stops.
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct Stop {
+    /// Most iterations.
+    pub max_iterations: usize,
+    /// Stop once a step lowers $\|r\|^2$ by less than this fraction of it.
+    pub relative_decrease: f64,
+    /// Give up after this many iterations if $\|r\|^2$ still exceeds the value (a fit
+    /// that must beat another and has not reached it by then is in the wrong basin).
+    pub give_up: Option<(usize, f64)>,
+}
+
+impl Stop {
+    /// `max_iterations`, a relative decrease of 10⁻¹⁰, never giving up.
+    pub fn after(max_iterations: usize) -> Self {
+        Stop { max_iterations, relative_decrease: 1e-10, give_up: None }
+    }
+
+    /// The same, giving up after `iterations` unless $\|r\|^2$ is below `value` by then.
+    pub fn with_give_up(self, iterations: usize, value: f64) -> Self {
+        Stop { give_up: Some((iterations, value)), ..self }
+    }
+}
+
 /// Minimise $\|r(p)\|^2$ from `start` within `space`; `None` if the residuals are not
 /// finite at the start.
 pub fn minimize(f: &Residuals, start: &[f64], space: &Space, max_iterations: usize) -> Option<Fit> {
+    minimize_with(f, start, space, &Stop::after(max_iterations))
+}
+
+/// [`minimize`] with the stopping rule `stop`.
+pub fn minimize_with(f: &Residuals, start: &[f64], space: &Space, stop: &Stop) -> Option<Fit> {
+    let max_iterations = stop.max_iterations;
     let n = start.len();
     let clamp = |z: &mut [f64]| {
         for j in 0..n {
@@ -118,12 +151,15 @@ pub fn minimize(f: &Residuals, start: &[f64], space: &Space, max_iterations: usi
                 let relative = (current - value) / current.max(f64::MIN_POSITIVE);
                 (z, r, current) = (trial, rt, value);
                 lambda = (lambda / 3.0).max(1e-12);
-                improved = relative > 1e-10;
+                improved = relative > stop.relative_decrease;
                 break;
             }
             lambda *= 4.0;
         }
         if !improved {
+            break;
+        }
+        if stop.give_up.is_some_and(|(k, value)| iterations >= k && current > value) {
             break;
         }
         columns = jacobian(f, &z, space, &r);

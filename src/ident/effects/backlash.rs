@@ -18,7 +18,7 @@
 //! contact mode ([`Motion::substeps`]).
 
 use super::super::device::{Law, friction_step};
-use super::super::motion::Motion;
+use super::super::motion::{Hermite, Motion};
 use super::{Effect, Param, Part, Scales, State, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
@@ -78,6 +78,7 @@ impl Effect for Backlash {
         // Explicit sub-steps resolve the contact mode and its damping (c·h/b stays small).
         let n_sub = motion.substeps((k / b).sqrt().max(c / b)).unwrap_or(64);
         let h = motion.dt_s / n_sub as f64;
+        let weights = Hermite::substeps(n_sub);
         let state = |q: f64, u: f64, a: f64| State {
             displacement_m: q,
             velocity_mps: u,
@@ -93,7 +94,7 @@ impl Effect for Backlash {
         for i in 0..motion.len() - 1 {
             let mut contact = 0.0;
             for s in 1..=n_sub {
-                let (x, v) = motion.terminal_at(i, s as f64 / n_sub as f64);
+                let (x, v) = motion.terminal_with(i, &weights[s - 1]);
                 let delta = x - q;
                 contact = if delta.abs() > half_gap {
                     let f = k * (delta - half_gap * delta.signum()) + c * (v - u);

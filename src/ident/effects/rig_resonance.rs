@@ -16,7 +16,7 @@
 //! mode apart.
 
 use super::super::device::{Law, friction_step};
-use super::super::motion::Motion;
+use super::super::motion::{Hermite, Motion};
 use super::{Effect, Param, Part, Scales, State, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
@@ -74,6 +74,7 @@ impl Effect for RigResonance {
         let resolved = motion.substeps((k / m).sqrt());
         let n_sub = resolved.unwrap_or(64);
         let h = motion.dt_s / n_sub as f64;
+        let weights = Hermite::substeps(n_sub);
         let state = |q: f64, dq: f64, a: f64| State {
             displacement_m: q,
             velocity_mps: dq,
@@ -89,7 +90,7 @@ impl Effect for RigResonance {
             let mut force = 0.0;
             for s in 1..=n_sub {
                 let theta = s as f64 / n_sub as f64;
-                let (x, v) = motion.terminal_at(i, theta);
+                let (x, v) = motion.terminal_with(i, &weights[s - 1]);
                 let a = motion.accel_at(i, theta);
                 let st = state(x - y, v - u, relative_accel);
                 let u_new = if resolved.is_some() {

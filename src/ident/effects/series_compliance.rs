@@ -18,7 +18,7 @@
 //! before the stroke slips, which rounds every friction reversal.
 
 use super::super::device::{Law, friction_step};
-use super::super::motion::Motion;
+use super::super::motion::{Hermite, Motion};
 use super::{Effect, Param, Part, Scales, State, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
@@ -75,6 +75,7 @@ impl Effect for SeriesCompliance {
         let resolved = motion.substeps((k / b).sqrt());
         let n_sub = resolved.unwrap_or(64);
         let h = motion.dt_s / n_sub as f64;
+        let weights = Hermite::substeps(n_sub);
         // Start on the rigid solution: the spring carries the rigid device force.
         let f0 = law.force_n(&state(motion.displacement_m[0], motion.velocity_mps[0], motion.accel_mps2[0]));
         let (mut q, mut u, mut a) = (motion.displacement_m[0] - f0 / k, motion.velocity_mps[0], motion.accel_mps2[0]);
@@ -82,7 +83,7 @@ impl Effect for SeriesCompliance {
         for i in 0..motion.len() - 1 {
             let mut spring = 0.0;
             for s in 1..=n_sub {
-                let (x, v) = motion.terminal_at(i, s as f64 / n_sub as f64);
+                let (x, v) = motion.terminal_with(i, &weights[s - 1]);
                 let st = state(q, u, a);
                 let (u_new, transmitted) = if resolved.is_some() {
                     let force = k * (x - q) + c * (v - u);
