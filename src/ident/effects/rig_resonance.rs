@@ -111,7 +111,21 @@ impl Effect for RigResonance {
                 relative_accel = a - base_accel;
                 u = u_new;
                 y += h * u;
-                force = m * base_accel + c * u + k * y;
+                // The load cell's force at the end of the sub-step: the base's inertia with
+                // its acceleration there (from its equation of motion; the terminal's own
+                // where the stroke sticks), not the step's (u' − u)/h, which is the
+                // acceleration at the sub-step's start: a lag of one sub-step h on the
+                // inertial force, which reads as a damping ≈ m_b ω² h.
+                let end_accel = if resolved.is_none() {
+                    base_accel
+                } else if u == v {
+                    a
+                } else {
+                    let end = state(x - y, v - u, relative_accel);
+                    let direction = (v - u).signum();
+                    (b * a + law.friction_n(&end) * direction + law.smooth_n(&end) - c * u - k * y) / (m + b)
+                };
+                force = m * end_accel + c * u + k * y;
             }
             force_n[i + 1] = force;
         }
