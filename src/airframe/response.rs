@@ -67,7 +67,13 @@ pub struct AirframeOperatingPoint {
 
 impl Default for AirframeOperatingPoint {
     fn default() -> Self {
-        Self { forcing_n: 20e3, friction_n: 500.0, rotor_speed_deviation_pct: 0.0, inertance_detuning_pct: 0.0 }
+        use crate::physics::quarter::{DEFAULT_FORCING_N, DEFAULT_FRICTION_N};
+        Self {
+            forcing_n: DEFAULT_FORCING_N,
+            friction_n: DEFAULT_FRICTION_N,
+            rotor_speed_deviation_pct: 0.0,
+            inertance_detuning_pct: 0.0,
+        }
     }
 }
 

@@ -29,10 +29,10 @@ pub struct AirframeArgs {
     #[arg(long, value_name = "FILE")]
     include: Vec<PathBuf>,
     /// N/rev hub force amplitude (N).
-    #[arg(long, default_value_t = 20e3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::physics::quarter::DEFAULT_FORCING_N, allow_negative_numbers = true)]
     forcing_n: f64,
     /// Coulomb friction of each inerter (N).
-    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::physics::quarter::DEFAULT_FRICTION_N, allow_negative_numbers = true)]
     friction_n: f64,
     /// Rotor speed deviation from nominal (%).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -182,7 +182,7 @@ fn validate(spec: &AirframeSpec, json: bool) -> Result<(), Failure> {
     let build = spec.build_spec(&deck).map_err(failure)?;
     let design = spec.design();
     let frequencies: Vec<f64> = VALIDATION_GRID_FRACTIONS.iter().map(|f| f * design.blade_passage_hz()).collect();
-    let v = crate::airframe::validation::validate(
+    let v = crate::airframe::reduction_accuracy::validate(
         &deck,
         &build,
         spec.rotor.mass_kg,

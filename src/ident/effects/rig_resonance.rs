@@ -15,13 +15,12 @@
 //! reduces to a series spring $k_b$: the base mass and its damping are what tell a rig
 //! mode apart.
 
-use super::super::device::{Law, friction_step};
-use super::super::motion::Motion;
-use super::{Effect, Param, Part, Scales, State, log_spaced};
+use super::super::motion::{Hermite, Motion};
+use super::{Effect, Law, Param, Part, Scales, State, friction_step, log_spaced};
 use crate::ident::units::Dim;
 use std::f64::consts::TAU;
 
-/// See the module docs.
+/// The `rig_resonance` path effect: the measuring terminal's base moving on its mounts.
 pub struct RigResonance;
 
 /// Base masses the fit starts from, as fractions of the largest inertance.
@@ -74,6 +73,7 @@ impl Effect for RigResonance {
         let resolved = motion.substeps((k / m).sqrt());
         let n_sub = resolved.unwrap_or(64);
         let h = motion.dt_s / n_sub as f64;
+        let weights = Hermite::substeps(n_sub);
         let state = |q: f64, dq: f64, a: f64| State {
             displacement_m: q,
             velocity_mps: dq,
@@ -89,7 +89,7 @@ impl Effect for RigResonance {
             let mut force = 0.0;
             for s in 1..=n_sub {
                 let theta = s as f64 / n_sub as f64;
-                let (x, v) = motion.terminal_at(i, theta);
+                let (x, v) = motion.terminal_with(i, &weights[s - 1]);
                 let a = motion.accel_at(i, theta);
                 let st = state(x - y, v - u, relative_accel);
                 let u_new = if resolved.is_some() {
@@ -110,7 +110,21 @@ impl Effect for RigResonance {
                 relative_accel = a - base_accel;
                 u = u_new;
                 y += h * u;
-                force = m * base_accel + c * u + k * y;
+                // The load cell's force at the end of the sub-step: the base's inertia with
+                // its acceleration there (from its equation of motion; the terminal's own
+                // where the stroke sticks), not the step's (u' − u)/h, which is the
+                // acceleration at the sub-step's start: a lag of one sub-step h on the
+                // inertial force, which reads as a damping ≈ m_b ω² h.
+                let end_accel = if resolved.is_none() {
+                    base_accel
+                } else if u == v {
+                    a
+                } else {
+                    let end = state(x - y, v - u, relative_accel);
+                    let direction = (v - u).signum();
+                    (b * a + law.friction_n(&end) * direction + law.smooth_n(&end) - c * u - k * y) / (m + b)
+                };
+                force = m * end_accel + c * u + k * y;
             }
             force_n[i + 1] = force;
         }
