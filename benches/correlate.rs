@@ -43,7 +43,7 @@ fn modes_of(deck: &nrev::nastran::Deck, max_hz: f64) -> anyhow::Result<Modes> {
 fn write_test(dir: &Path, nominal: &Modes, truth_path: &Path, direct: bool) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut rng = Lcg(17);
-    let placed = place(nominal, 23, 30.0, &[2, 3]);
+    let placed = place(nominal, 20, 3, 30.0, &[2, 3]);
     let sensors: Vec<Channel> = placed[..20]
         .iter()
         .enumerate()

@@ -191,7 +191,7 @@ mod tests {
     #[test]
     fn static_correction_vectors_capture_a_point_mass_on_the_skin() {
         let mut text = Vec::new();
-        crate::fem::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
+        crate::example_airframe::write_example_airframe(1_000, &mut text).unwrap();
         let text = String::from_utf8(text).unwrap();
         let nominal = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
         let model = resolve(&nominal, &Params::default()).unwrap();

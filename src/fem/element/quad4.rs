@@ -79,6 +79,8 @@ pub(crate) enum Plate {
 }
 
 /// The plate rows of one element.
+// The size gap exists only in test builds, where the MITC4 comparison variant is compiled.
+#[cfg_attr(test, allow(clippy::large_enum_variant))]
 enum PlateRows {
     Dkmq(Dkmq),
     #[cfg(test)]
