@@ -344,8 +344,8 @@ fn r15_blind_score_on_independent_campaigns() {
 /// regression fails.
 /// Measured on 2026-12-24: 8 of 11 named, 8 of 11 with parameters right (the three path
 /// effects miss; issue 15 asks for 9 of 10).
-const PEER_NAMED_FLOOR: usize = 8;
-const PEER_PARAMS_FLOOR: usize = 8;
+const PEER_NAMED_FLOOR: usize = 9;
+const PEER_PARAMS_FLOOR: usize = 9;
 
 /// Rewrite every CSV of the campaign in `from` into `to` with each column multiplied by
 /// its unit factor (time, displacement, force), campaign.toml unchanged: the same
