@@ -4,6 +4,7 @@
 use crate::store::{ResultRow, StudyRow};
 use crate::study::design::{SaltelliRole, saltelli_role};
 use crate::study::job::{self, Design, Parameter, StudySpec};
+use crate::study::models;
 use std::collections::BTreeMap;
 
 /// Everything a report needs about one study.
@@ -40,27 +41,13 @@ impl Group {
     }
 }
 
-/// `name = value` with the symbol and unit engineers use, for legends.
-fn pretty(name: &str, value: f64) -> String {
-    match name {
-        "friction_n" => format!("f_f = {value} N"),
-        "forcing_n" => format!("f_g = {} kN", value / 1e3),
-        "rotor_speed_deviation_pct" => format!("ΔΩ = {value} %"),
-        "excitation_hz" => format!("{value} Hz"),
-        "inertance_detuning_pct" => format!("Δb = {value} %"),
-        "inertance_kg" => format!("b = {value} kg"),
-        "strut_stiffness_n_per_m" => format!("k = {value:.3e} N/m"),
-        other => format!("{other} = {value}"),
-    }
-}
-
 impl Group {
     /// Legend label with symbols and units (`f_f = 500 N, f_g = 2 kN`).
     pub fn legend(&self) -> String {
         if self.key.is_empty() {
             return "all samples".into();
         }
-        self.key.iter().map(|(n, v)| pretty(n, *v)).collect::<Vec<_>>().join(", ")
+        self.key.iter().map(|(n, v)| models::legend_text(n, *v)).collect::<Vec<_>>().join(", ")
     }
 }
 

@@ -6,8 +6,8 @@
 //! the study's identity: an edited deck is a new study.
 
 use super::{
-    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs,
-    Prepared, Section, SectionError, StudyModel,
+    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, Legend, OutputDef,
+    Outputs, Prepared, Section, SectionError, StudyModel,
 };
 use crate::airframe::response::{AirframeOperatingPoint, DetailedModel, FrictionSolver, StrutResult};
 use crate::airframe::spec::AirframeSpec;
@@ -30,8 +30,8 @@ struct Reduced {
     solver: FrictionSolver,
 }
 
-const fn input(name: &'static str, unit: &'static str, label: &'static str, default: f64) -> InputDef {
-    InputDef { name, unit, label, default: InputDefault::Value(default) }
+const fn input(name: &'static str, unit: &'static str, label: &'static str, default: f64, legend: Legend) -> InputDef {
+    InputDef { name, unit, label, default: InputDefault::Value(default), legend }
 }
 
 const fn output(name: &'static str, unit: &'static str, label: &'static str, key_rank: Option<u8>) -> OutputDef {
@@ -41,10 +41,16 @@ const fn output(name: &'static str, unit: &'static str, label: &'static str, key
 impl StudyModel for AirframeStudy {
     const NAME: &'static str = "airframe";
     const INPUTS: &'static [InputDef] = &[
-        input("forcing_n", "N", "Hub force f_g", DEFAULT_FORCING_N),
-        input("friction_n", "N", "Friction f_f", DEFAULT_FRICTION_N),
-        input("rotor_speed_deviation_pct", "%", "Rotor speed deviation", 0.0),
-        input("inertance_detuning_pct", "%", "Inertance detuning", 0.0),
+        input(
+            "forcing_n",
+            "N",
+            "Hub force f_g",
+            DEFAULT_FORCING_N,
+            Legend::Symbol { symbol: "f_g", unit: "kN", divisor: 1e3 },
+        ),
+        input("friction_n", "N", "Friction f_f", DEFAULT_FRICTION_N, Legend::symbol("f_f", "N")),
+        input("rotor_speed_deviation_pct", "%", "Rotor speed deviation", 0.0, Legend::symbol("ΔΩ", "%")),
+        input("inertance_detuning_pct", "%", "Inertance detuning", 0.0, Legend::symbol("Δb", "%")),
     ];
     const OUTPUTS: &'static [OutputDef] = &[
         output("seat_accel_baseline_mps2", "m/s²", "Seat accel. without inerters", Some(9)),

@@ -50,6 +50,43 @@ pub struct InputDef {
     pub label: &'static str,
     /// Value when the job does not set it.
     pub default: InputDefault,
+    /// How report legends write one of its values.
+    pub legend: Legend,
+}
+
+/// How a report legend writes one value of an input.
+#[derive(Debug, Clone, Copy)]
+pub enum Legend {
+    /// `symbol = value unit`, the value divided by `divisor` (`f_g = 2 kN` for 2 000 N).
+    Symbol {
+        /// The customary symbol (`f_g`).
+        symbol: &'static str,
+        /// The unit written after the scaled value (`kN`).
+        unit: &'static str,
+        /// What the stored value is divided by before it is written.
+        divisor: f64,
+    },
+    /// `symbol = value unit` with the value in scientific notation (`k = 2.000e7 N/m`).
+    Scientific {
+        /// The customary symbol (`k`).
+        symbol: &'static str,
+        /// The unit (`N/m`).
+        unit: &'static str,
+    },
+    /// `value unit` alone (`19.6 Hz`).
+    Bare {
+        /// The unit (`Hz`).
+        unit: &'static str,
+    },
+    /// `name = value` (inputs without a customary symbol).
+    Name,
+}
+
+impl Legend {
+    /// `symbol = value unit` with the value as stored.
+    pub const fn symbol(symbol: &'static str, unit: &'static str) -> Self {
+        Self::Symbol { symbol, unit, divisor: 1.0 }
+    }
 }
 
 /// One output a model produces per sample.
@@ -75,6 +112,25 @@ impl InputDef {
     /// Axis label with the unit.
     pub fn axis_label(&self) -> String {
         with_unit(self.label, self.unit)
+    }
+
+    /// `value` as a report legend writes it (`f_f = 500 N`).
+    pub fn legend_text(&self, value: f64) -> String {
+        match self.legend {
+            Legend::Symbol { symbol, unit, divisor } => format!("{symbol} = {} {unit}", value / divisor),
+            Legend::Scientific { symbol, unit } => format!("{symbol} = {value:.3e} {unit}"),
+            Legend::Bare { unit } => format!("{value} {unit}"),
+            Legend::Name => format!("{} = {value}", self.name),
+        }
+    }
+}
+
+/// `name = value` for a report legend, with the symbol and unit of the input of that name
+/// in any registered model (the same input name means the same quantity in every model).
+pub fn legend_text(name: &str, value: f64) -> String {
+    match MODELS.iter().flat_map(|m| m.inputs).find(|d| d.name == name) {
+        Some(def) => def.legend_text(value),
+        None => format!("{name} = {value}"),
     }
 }
 
@@ -421,6 +477,39 @@ impl SampleModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The legends reports wrote before the inputs carried them, pinned.
+    #[test]
+    fn legends_are_written_as_before() {
+        for (name, value, text) in [
+            ("friction_n", 500.0, "f_f = 500 N"),
+            ("forcing_n", 2000.0, "f_g = 2 kN"),
+            ("rotor_speed_deviation_pct", -1.5, "ΔΩ = -1.5 %"),
+            ("excitation_hz", 19.6, "19.6 Hz"),
+            ("inertance_detuning_pct", 5.0, "Δb = 5 %"),
+            ("inertance_kg", 6332.5, "b = 6332.5 kg"),
+            ("strut_stiffness_n_per_m", 2.0e7, "k = 2.000e7 N/m"),
+            ("gearbox_mass_kg", 1200.0, "gearbox_mass_kg = 1200"),
+            ("not_an_input", 1.0, "not_an_input = 1"),
+        ] {
+            assert_eq!(legend_text(name, value), text);
+        }
+    }
+
+    /// An input name shared by several models writes the same legend in each.
+    #[test]
+    fn shared_input_names_share_their_legend() {
+        for a in MODELS {
+            for b in MODELS {
+                for da in a.inputs {
+                    if let Some(db) = b.inputs.iter().find(|d| d.name == da.name) {
+                        assert_eq!(da.legend_text(1234.5), db.legend_text(1234.5), "{}", da.name);
+                        assert_eq!((da.unit, da.label), (db.unit, db.label), "{}", da.name);
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn names_are_unique_and_defaults_defined_once() {

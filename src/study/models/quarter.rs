@@ -11,8 +11,8 @@
 //! $\delta$ (%), unless `inertance_kg` is given.
 
 use super::{
-    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, OutputDef, Outputs,
-    Prepared, Section, SectionError, StudyModel,
+    DEFAULT_FORCING_N, DEFAULT_FRICTION_N, Evaluate, InputDef, InputDefault, Inputs, JobText, Legend, OutputDef,
+    Outputs, Prepared, Section, SectionError, StudyModel,
 };
 use crate::physics::quarter::{QuarterCase, QuarterModel, QuarterOperatingPoint};
 use crate::physics::response::{Solver, evaluate};
@@ -33,8 +33,14 @@ pub struct QuarterStudy {
 const EXCLUSIVE: [(&str, &str); 2] =
     [("rotor_speed_deviation_pct", "excitation_hz"), ("inertance_detuning_pct", "inertance_kg")];
 
-const fn input(name: &'static str, unit: &'static str, label: &'static str, default: InputDefault) -> InputDef {
-    InputDef { name, unit, label, default }
+const fn input(
+    name: &'static str,
+    unit: &'static str,
+    label: &'static str,
+    default: InputDefault,
+    legend: Legend,
+) -> InputDef {
+    InputDef { name, unit, label, default, legend }
 }
 
 const fn output(name: &'static str, unit: &'static str, label: &'static str, key_rank: Option<u8>) -> OutputDef {
@@ -44,20 +50,45 @@ const fn output(name: &'static str, unit: &'static str, label: &'static str, key
 impl StudyModel for QuarterStudy {
     const NAME: &'static str = "quarter";
     const INPUTS: &'static [InputDef] = &[
-        input("forcing_n", "N", "Hub force f_g", InputDefault::Value(DEFAULT_FORCING_N)),
-        input("friction_n", "N", "Friction f_f", InputDefault::Value(DEFAULT_FRICTION_N)),
-        input("rotor_speed_deviation_pct", "%", "Rotor speed deviation", InputDefault::Value(0.0)),
+        input(
+            "forcing_n",
+            "N",
+            "Hub force f_g",
+            InputDefault::Value(DEFAULT_FORCING_N),
+            Legend::Symbol { symbol: "f_g", unit: "kN", divisor: 1e3 },
+        ),
+        input("friction_n", "N", "Friction f_f", InputDefault::Value(DEFAULT_FRICTION_N), Legend::symbol("f_f", "N")),
+        input(
+            "rotor_speed_deviation_pct",
+            "%",
+            "Rotor speed deviation",
+            InputDefault::Value(0.0),
+            Legend::symbol("ΔΩ", "%"),
+        ),
         input(
             "excitation_hz",
             "Hz",
             "Excitation frequency",
             InputDefault::Derived("nominal N/rev at the rotor speed deviation"),
+            Legend::Bare { unit: "Hz" },
         ),
-        input("inertance_detuning_pct", "%", "Inertance detuning", InputDefault::Value(0.0)),
-        input("inertance_kg", "kg", "Inertance b", InputDefault::Derived("tuned inertance at the detuning")),
-        input("strut_stiffness_n_per_m", "N/m", "Strut stiffness k", InputDefault::Derived("[quarter] section")),
-        input("gearbox_mass_kg", "kg", "Gearbox mass m_g", InputDefault::Derived("[quarter] section")),
-        input("airframe_mass_kg", "kg", "Airframe mass m_a", InputDefault::Derived("[quarter] section")),
+        input("inertance_detuning_pct", "%", "Inertance detuning", InputDefault::Value(0.0), Legend::symbol("Δb", "%")),
+        input(
+            "inertance_kg",
+            "kg",
+            "Inertance b",
+            InputDefault::Derived("tuned inertance at the detuning"),
+            Legend::symbol("b", "kg"),
+        ),
+        input(
+            "strut_stiffness_n_per_m",
+            "N/m",
+            "Strut stiffness k",
+            InputDefault::Derived("[quarter] section"),
+            Legend::Scientific { symbol: "k", unit: "N/m" },
+        ),
+        input("gearbox_mass_kg", "kg", "Gearbox mass m_g", InputDefault::Derived("[quarter] section"), Legend::Name),
+        input("airframe_mass_kg", "kg", "Airframe mass m_a", InputDefault::Derived("[quarter] section"), Legend::Name),
     ];
     const OUTPUTS: &'static [OutputDef] = &[
         output("pole_hz", "Hz", "Coupled pole", None),
