@@ -15,7 +15,7 @@ mod correlate_direct;
 #[allow(dead_code)]
 mod correlate_gen;
 
-use correlate_gen::{Channel, Lcg, Modes, channel, place, test_toml, uff};
+use correlate_gen::{FIRST_LINE_HZ, LINE_STEP_HZ, Lcg, Modes, layout, test_toml, uff};
 use std::path::Path;
 use std::time::Instant;
 
@@ -43,19 +43,7 @@ fn modes_of(deck: &nrev::nastran::Deck, max_hz: f64) -> anyhow::Result<Modes> {
 fn write_test(dir: &Path, nominal: &Modes, truth_path: &Path, direct: bool) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut rng = Lcg(17);
-    let placed = place(nominal, 20, 3, 30.0, &[2, 3]);
-    let sensors: Vec<Channel> = placed[..20]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("A{:02}", k + 1), *g, *a, 2.0, &mut rng))
-        .collect();
-    let excitations: Vec<Channel> = placed[20..]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("F{}", k + 1), *g, *a, 0.0, &mut rng))
-        .collect();
-    let (f0, df, n) = (3.0, 0.04, 676);
-    let lines: Vec<f64> = (0..n).map(|k| f0 + df * k as f64).collect();
+    let (sensors, excitations, lines) = layout(nominal, &mut rng);
     let frfs = if direct {
         correlate_direct::direct_frfs(truth_path, &sensors, &excitations, &lines, 0.01, &mut rng)
     } else {
@@ -63,8 +51,8 @@ fn write_test(dir: &Path, nominal: &Modes, truth_path: &Path, direct: bool) -> a
         correlate_gen::frfs(&modes_of(&truth, 60.0)?, &sensors, &excitations, &lines, 0.012, 0.01, &mut rng)
     };
     let (fit, held): (Vec<_>, Vec<_>) = frfs.into_iter().partition(|(_, e, _)| *e < 2);
-    std::fs::write(dir.join("shakers.uff"), uff(&fit, &sensors, &excitations, f0, df))?;
-    std::fs::write(dir.join("hammer.uff"), uff(&held, &sensors, &excitations, f0, df))?;
+    std::fs::write(dir.join("shakers.uff"), uff(&fit, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ))?;
+    std::fs::write(dir.join("hammer.uff"), uff(&held, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ))?;
     std::fs::write(
         dir.join("test.toml"),
         test_toml("bench", &sensors, &excitations, &[("shakers.uff", "fit"), ("hammer.uff", "validation")], ""),

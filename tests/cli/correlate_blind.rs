@@ -10,7 +10,7 @@
 //! nominal deck and the test folder.
 
 use super::correlate_direct::direct_frfs;
-use super::correlate_gen::{Channel, Lcg, channel, frfs, place, read_punch, test_toml, uff};
+use super::correlate_gen::{FIRST_LINE_HZ, LINE_STEP_HZ, Lcg, frfs, layout, read_punch, test_toml, uff};
 use super::{json, run_in, stderr};
 
 /// Grid coordinates (basic; the example deck's grids have CP = 0) from GRID lines.
@@ -200,19 +200,7 @@ fn r17_blind_cases_from_direct_frequency_response() {
     let nominal = std::fs::read_to_string(dir.join("deck.bdf")).unwrap();
     let modes = read_punch(&std::fs::read_to_string(dir.join("nominal.pch")).unwrap());
     let mut rng = Lcg(1717);
-    let placed = place(&modes, 20, 3, 30.0, &[2, 3]);
-    let sensors: Vec<Channel> = placed[..20]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("A{:02}", k + 1), *g, *a, 2.0, &mut rng))
-        .collect();
-    let excitations: Vec<Channel> = placed[20..]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("F{}", k + 1), *g, *a, 0.0, &mut rng))
-        .collect();
-    let (f0, df, n) = (3.0, 0.04, 676);
-    let lines: Vec<f64> = (0..n).map(|k| f0 + df * k as f64).collect();
+    let (sensors, excitations, lines) = layout(&modes, &mut rng);
     // Direct frequency response of the full FE (a complex sparse LU per line: about 6 CPU-min
     // per case on the 2 000-grid deck) with NREV_BLIND_DIRECT=1; by default modal
     // superposition of the truth deck's own modes to 60 Hz (2x the band top) from
@@ -235,8 +223,10 @@ fn r17_blind_cases_from_direct_frequency_response() {
         let (fit, held): (Vec<_>, Vec<_>) = frfs.into_iter().partition(|(_, e, _)| *e < 2);
         let gvt = dir.join(format!("gvt{k}"));
         std::fs::create_dir_all(&gvt).unwrap();
-        std::fs::write(gvt.join("shakers.uff"), uff(&fit, &sensors, &excitations, f0, df)).unwrap();
-        std::fs::write(gvt.join("hammer.uff"), uff(&held, &sensors, &excitations, f0, df)).unwrap();
+        std::fs::write(gvt.join("shakers.uff"), uff(&fit, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ))
+            .unwrap();
+        std::fs::write(gvt.join("hammer.uff"), uff(&held, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ))
+            .unwrap();
         std::fs::write(
             gvt.join("test.toml"),
             test_toml(

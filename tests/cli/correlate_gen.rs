@@ -289,30 +289,40 @@ pub fn test_toml(
     t
 }
 
+/// First spectral line of the test layout (Hz).
+pub const FIRST_LINE_HZ: f64 = 3.0;
+/// Line spacing of the test layout (Hz).
+pub const LINE_STEP_HZ: f64 = 0.04;
+/// Number of spectral lines of the test layout.
+const LINES: usize = 676;
+
+/// The test layout on `modes`: 20 accelerometers (2° misalignment) and three excitation
+/// points placed by [`place`], and the 676 spectral lines from 3 Hz in steps of 0.04 Hz.
+pub fn layout(modes: &Modes, rng: &mut Lcg) -> (Vec<Channel>, Vec<Channel>, Vec<f64>) {
+    let placed = place(modes, 20, 3, 30.0, &[2, 3]);
+    let sensors: Vec<Channel> = placed[..20]
+        .iter()
+        .enumerate()
+        .map(|(k, (g, a))| channel(&format!("A{:02}", k + 1), *g, *a, 2.0, rng))
+        .collect();
+    let excitations: Vec<Channel> =
+        placed[20..].iter().enumerate().map(|(k, (g, a))| channel(&format!("F{}", k + 1), *g, *a, 0.0, rng)).collect();
+    let lines: Vec<f64> = (0..LINES).map(|k| FIRST_LINE_HZ + LINE_STEP_HZ * k as f64).collect();
+    (sensors, excitations, lines)
+}
+
 /// Writes a test folder for the truth modes: 20 accelerometers and three excitation points
 /// placed on the modes ([`place`]), two shakers (fit) and a third excitation point held out, 2° misalignment, 1 % noise.
 pub fn write_test(dir: &Path, modes: &Modes, seed: u64) -> (Vec<Channel>, Vec<Channel>) {
     std::fs::create_dir_all(dir).unwrap();
     let mut rng = Lcg(seed);
-    let placed = place(modes, 20, 3, 30.0, &[2, 3]);
-    let sensors: Vec<Channel> = placed[..20]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("A{:02}", k + 1), *g, *a, 2.0, &mut rng))
-        .collect();
-    let excitations: Vec<Channel> = placed[20..]
-        .iter()
-        .enumerate()
-        .map(|(k, (g, a))| channel(&format!("F{}", k + 1), *g, *a, 0.0, &mut rng))
-        .collect();
-    let (f0, df, n) = (3.0, 0.04, 676);
-    let lines: Vec<f64> = (0..n).map(|k| f0 + df * k as f64).collect();
+    let (sensors, excitations, lines) = layout(modes, &mut rng);
     let fit = frfs(modes, &sensors, &excitations[..2], &lines, 0.012, 0.01, &mut rng);
     let held = frfs(modes, &sensors, &excitations[2..], &lines, 0.012, 0.01, &mut rng);
     // Excitation indices of the held-out set are relative to its own list: shift them.
     let held: Vec<_> = held.into_iter().map(|(s, e, h)| (s, e + 2, h)).collect();
-    std::fs::write(dir.join("shakers.uff"), uff(&fit, &sensors, &excitations, f0, df)).unwrap();
-    std::fs::write(dir.join("hammer.uff"), uff(&held, &sensors, &excitations, f0, df)).unwrap();
+    std::fs::write(dir.join("shakers.uff"), uff(&fit, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ)).unwrap();
+    std::fs::write(dir.join("hammer.uff"), uff(&held, &sensors, &excitations, FIRST_LINE_HZ, LINE_STEP_HZ)).unwrap();
     std::fs::write(
         dir.join("test.toml"),
         test_toml("gvt", &sensors, &excitations, &[("shakers.uff", "fit"), ("hammer.uff", "validation")], ""),
