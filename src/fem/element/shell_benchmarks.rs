@@ -10,9 +10,9 @@
 //! the README quotes. Each error is checked against the documented one ([`EXPECTED`]).
 
 use super::MassFormulation;
+use super::quad4::tests::isotropic_section;
 use super::quad4::{Plate, quad4_with};
 use super::shell::{Drilling, ShellSection};
-use super::shell_section::IsotropicShell;
 use super::tria3::tria3;
 use crate::fem::dense::Mat;
 use crate::fem::material::Material;
@@ -133,17 +133,7 @@ fn solve(k: &Mat, f: &[f64], prescribed: &[(usize, f64)]) -> Vec<f64> {
 
 fn section(e: f64, nu: f64, t: f64) -> ShellSection {
     let m = Material { youngs_pa: e, shear_pa: e / (2.0 * (1.0 + nu)), poisson_nd: nu, density_kg_m3: 1.0 };
-    IsotropicShell {
-        thickness_m: t,
-        membrane: Some(m),
-        bending: Some(m),
-        bending_ratio_nd: 1.0,
-        shear: Some(m),
-        shear_ratio_nd: 5.0 / 6.0,
-        nsm_kg_per_m2: 0.0,
-        z_offset_m: 0.0,
-    }
-    .section()
+    isotropic_section(m, t)
 }
 
 /// Prints the result line and checks the error against the one documented in [`EXPECTED`]:
