@@ -333,3 +333,31 @@ fn r14_matrix_market_export_is_the_pencil_nrev_solves() {
     assert_eq!(v["n_below_max_hz"], 6);
     assert!(v["max_relative_difference_to_nrev"].as_f64().unwrap() < 1e-8, "{v}");
 }
+
+/// Issue 18, shell accuracy at the coarse mesh: a helicopter-like fuselage (24 skin nodes per
+/// ring, CBAR frames in the skin, a CQUAD4 floor on CBAR floor beams at the frames, free–free;
+/// `tests/shells/make_shell_decks.py fusebeam_r1`) against MYSTRAN's 4× refined mesh of the
+/// same deck (`tests/decks/fusebeam_reference.json`; nrev's own 8× mesh is within 0.11 % of
+/// it). README: first 20 elastic modes −3.58 … +1.51 %, 17 within 2 % (MYSTRAN's own coarse
+/// mesh: 1.92 %, all 20); tolerances 4.5 % and 16.
+#[test]
+fn r18_coarse_fuselage_against_refined_mystran() {
+    let reference: Value = serde_json::from_str(include_str!("../decks/fusebeam_reference.json")).unwrap();
+    let elastic = |v: &Value| -> Vec<f64> {
+        v.as_array().unwrap().iter().map(|f| f.as_f64().unwrap()).filter(|f| *f > 0.1).take(20).collect()
+    };
+    let mystran = elastic(&reference["mystran"]["fusebeam_r4_hz"]);
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/decks/fusebeam_r1.bdf");
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_in(dir.path(), &["fem", "modes", deck.to_str().unwrap(), "--max-hz", "120", "--json", "--no-cache"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let ours = elastic(&json(&out)["frequencies_hz"]);
+    assert_eq!(ours.len(), 20, "{ours:?}");
+    let errors: Vec<f64> = ours.iter().zip(&mystran).map(|(a, b)| (a - b) / b).collect();
+    eprintln!(
+        "fusebeam_r1 vs MYSTRAN r4, %: {:?}",
+        errors.iter().map(|e| format!("{:+.2}", 100.0 * e)).collect::<Vec<_>>()
+    );
+    assert!(errors.iter().all(|e| e.abs() < 0.045), "{errors:?}");
+    assert!(errors.iter().filter(|e| e.abs() <= 0.02).count() >= 16, "{errors:?}");
+}

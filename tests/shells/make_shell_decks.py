@@ -136,8 +136,9 @@ def plate(elem, n):
     return deck(f"clamped square plate {elem} n{n}", m.bulk(), spc=True)
 
 
-def tube(r, length, n_bays, frames, floor):
-    """Skin of 24r nodes per ring, 2r elements per bay; frames every bay."""
+def tube(r, length, n_bays, frames, floor, floor_beams=False):
+    """Skin of 24r nodes per ring, 2r elements per bay; frames every bay; with
+    `floor_beams`, a CBAR floor beam across the floor at every frame station."""
     radius, t_skin = 1.0, 0.002
     n_around, n_along = 24 * r, 2 * n_bays * r
     m = Mesh()
@@ -172,6 +173,12 @@ def tube(r, length, n_bays, frames, floor):
                 e += 1
                 m.cards.append(card("CQUAD4", e, 2, node(k, i), node(k + 1, i), node(k + 1, i + 1), node(k, i + 1)))
         m.cards.append(card("PSHELL", 2, 1, 0.02, 1, None, 1))
+        if floor_beams:
+            # 30 mm wide x 80 mm deep beams across the floor, v = +z (plane 1 vertical).
+            m.cards.append(card("PBAR", 4, 1, 0.03 * 0.08, 0.03 * 0.08**3 / 12, 0.08 * 0.03**3 / 12, 0.263 * 0.03**3 * 0.08))
+            for k in range(0, n_along + 1, 2 * r):
+                for i in range(n_floor):
+                    m.cards.append(card("CBAR", 200000 + k * n_floor + i, 4, node(k, i), node(k, i + 1), 0.0, 0.0, 1.0))
     if frames:
         # Frames: 20 mm wide (axial) x 60 mm deep (radial) bars, v = outward radial at end A.
         a = 0.02 * 0.06
@@ -198,14 +205,20 @@ def fuse(r):
     return deck(f"coarse fuselage with frames and floor r{r}", tube(r, 6.0, 12, True, True))
 
 
+def fuse_beams(r):
+    bulk = tube(r, 6.0, 12, True, True, floor_beams=True)
+    return deck(f"coarse fuselage with frames, floor and floor beams r{r}", bulk)
+
+
 def all_decks():
     out = {}
-    for r in (1, 2, 4):
+    for r in (1, 2, 4, 8):
         out[f"strip_plate_r{r}"] = lambda r=r: strip("plate", r)
         out[f"strip_framed_r{r}"] = lambda r=r: strip("framed", r)
         out[f"cyl_bare_r{r}"] = lambda r=r: cyl(False, r)
         out[f"cyl_framed_r{r}"] = lambda r=r: cyl(True, r)
         out[f"fuse_r{r}"] = lambda r=r: fuse(r)
+        out[f"fusebeam_r{r}"] = lambda r=r: fuse_beams(r)
     for n in (4, 8, 16):
         for elem in ("q4", "qr", "t3"):
             out[f"plate_{elem}_n{n}"] = lambda elem=elem, n=n: plate(elem, n)

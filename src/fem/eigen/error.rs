@@ -91,6 +91,16 @@ pub enum Error {
     /// faer ran out of memory or an index overflowed.
     #[error("sparse factorisation: {0}")]
     Faer(#[from] faer::sparse::FaerError),
+    /// A Lanczos basis does not fit in memory.
+    #[error("cannot allocate a Lanczos basis of {n_vectors} vectors of {n_dof} DOF ({gib:.1} GiB)")]
+    OutOfMemory {
+        /// Basis vectors asked for.
+        n_vectors: usize,
+        /// Their length.
+        n_dof: usize,
+        /// Their size in GiB.
+        gib: f64,
+    },
     /// Something that should not happen; please report it as a bug.
     #[error("internal eigen solver error (please report): {0}")]
     Internal(String),

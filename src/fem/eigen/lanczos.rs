@@ -251,6 +251,18 @@ fn rayleigh_ritz(t: MatRef<'_, f64>, r: MatRef<'_, f64>, sigma: f64) -> Result<R
     Ok(Ritz { theta, lambda, s, residual })
 }
 
+/// An `n` × `m` zero matrix, or [`Error::OutOfMemory`] instead of an allocation panic.
+fn zeros_or_out_of_memory(n: usize, m: usize) -> Result<Mat<f64>, Error> {
+    let mut v = Mat::<f64>::new();
+    v.try_reserve(n, m).map_err(|_| Error::OutOfMemory {
+        n_vectors: m,
+        n_dof: n,
+        gib: (n as f64) * (m as f64) * 8.0 / f64::from(1u32 << 30),
+    })?;
+    v.resize_with(n, m, |_, _| 0.0);
+    Ok(v)
+}
+
 /// One Lanczos run at the factoriser's current shift. New locked vectors are appended to
 /// `defl` (purified, with Rayleigh-quotient eigenvalues).
 pub(crate) fn run(
@@ -271,7 +283,7 @@ pub(crate) fn run(
         return Ok(stats);
     }
     let first_locked = defl.len();
-    let mut v = Mat::<f64>::zeros(n, m_max);
+    let mut v = zeros_or_out_of_memory(n, m_max)?;
     let mut t = Mat::<f64>::zeros(m_max, m_max);
 
     // Start block.

@@ -291,6 +291,11 @@ fn lanczos_modes(
         Some(lb) => -params.lower_shift_fraction * lb,
         None => -params.nd_shift_fraction * scale,
     };
+    // The smallest eigenvalue scale of the problem, for the gaps between segments. Not
+    // `scale`: with ND alone that is the median K_ii/M_ii, which stiff drilling or penalty
+    // DOFs put far above the modes wanted (measured: 4.7e10 rad²/s² on a 277 000-DOF
+    // fuselage whose 26th mode is at 3.5e5), and a gap of 1e-3 of it spans thousands of modes.
+    let gap_floor = sigma0.abs();
 
     // Sturm counts at the bounds.
     let upper = match req.lambda_max {
@@ -347,8 +352,11 @@ fn lanczos_modes(
         Ok::<RunStats, Error>(s)
     };
 
-    while defl.count_in(lo0, hi0) < n_target {
-        let remaining = n_target - defl.count_in(lo0, hi0);
+    // Only the modes below `a`, the last edge a Sturm count verified, count: a restart can
+    // lock a pair far up the spectrum (a massless direction's round-off Ritz value), and
+    // counting it would end the search with modes missing in between.
+    while defl.count_in(lo0, a) < n_target {
+        let remaining = n_target - defl.count_in(lo0, a);
         let interval_mode = match upper {
             Some(u) => u.n_negative.saturating_sub(nu_a) == remaining && remaining <= params.max_modes_per_shift,
             None => false,
@@ -371,7 +379,8 @@ fn lanczos_modes(
                     break;
                 }
                 attempts += 1;
-                run(&mut fact, &mut defl, Target { lo: a, hi: b, n_wanted: expected - have }, &mut rng)?;
+                let n_wanted = (expected - have).min(params.max_modes_per_shift);
+                run(&mut fact, &mut defl, Target { lo: a, hi: b, n_wanted }, &mut rng)?;
             }
             break;
         }
@@ -382,19 +391,34 @@ fn lanczos_modes(
         let k = remaining.min(params.max_modes_per_shift);
         let found_before = defl.count_in(a, hi0);
         let s = run(&mut fact, &mut defl, Target { lo: a, hi: hi0, n_wanted: k }, &mut rng)?;
-        let found: Vec<f64> = defl.lambda.iter().copied().filter(|&l| l >= a && l < hi0).collect();
+        let mut found: Vec<f64> = defl.lambda.iter().copied().filter(|&l| l >= a && l < hi0).collect();
         if found.len() == found_before {
             termination = Termination::SturmMismatch { expected: n_target, found: defl.count_in(lo0, hi0) };
             break;
         }
-        let top = found.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let gap_scale = top.abs().max(scale);
-        // The segment ends in a gap: a next Ritz value within round-off of the top is another
+        found.sort_by(f64::total_cmp);
+        // The segment holds the k lowest modes found above a. A restart can also lock
+        // converged Ritz pairs far up the spectrum: they stay in the deflation for a later
+        // segment, but must not stretch this one (its Sturm count would ask for thousands).
+        // The segment ends in a gap: a next value within round-off of the top is another
         // copy of a multiple eigenvalue (an ND cut can fall inside one), which must lie
         // inside the segment for the Sturm count and the reruns to find it.
-        let mut b = match s.next_lambda {
-            Some(next) if next - top > 1e-6 * gap_scale => top + 0.5 * (next - top),
-            _ => top + 1e-3 * gap_scale,
+        let same = |x: f64, y: f64| y - x <= 1e-6 * x.abs().max(gap_floor);
+        let mut top_index = found.len().min(k) - 1;
+        while top_index + 1 < found.len() && same(found[top_index], found[top_index + 1]) {
+            top_index += 1;
+        }
+        let top = found[top_index];
+        let gap_scale = top.abs().max(gap_floor);
+        let next =
+            found.get(top_index + 1).copied().into_iter().chain(s.next_lambda.filter(|&l| l > top)).reduce(f64::min);
+        // A Ritz value above the converged ones only bounds the next eigenvalue from above
+        // (interlacing), so halfway to it can lie past unfound modes; the edge stays within a
+        // small margin of the top.
+        let margin = 1e-3 * gap_scale;
+        let mut b = match next {
+            Some(next) if !same(top, next) => top + (0.5 * (next - top)).min(margin),
+            _ => top + margin,
         };
         b = b.min(hi0);
         let nu_b = if b == hi0 {
@@ -419,7 +443,8 @@ fn lanczos_modes(
             if fact.shift() != Some(b) {
                 fact.factorise(b, nudge, scale)?;
             }
-            run(&mut fact, &mut defl, Target { lo: a, hi: b, n_wanted: expected - have }, &mut rng)?;
+            let n_wanted = (expected - have).min(params.max_modes_per_shift);
+            run(&mut fact, &mut defl, Target { lo: a, hi: b, n_wanted }, &mut rng)?;
         }
         if termination != Termination::Converged {
             break;
@@ -654,6 +679,28 @@ mod tests {
             assert_eq!(modes.diagnostics.sturm_count_below_max, Some(25));
             assert_eq!(modes.diagnostics.n_rigid_body_modes, 0);
         }
+    }
+
+    /// ND alone on a model whose median K_ii/M_ii is far above the modes wanted (stiff, light
+    /// DOFs, as drilling penalties make on a fine shell mesh): the segment must end just above
+    /// the modes found. Before, its edge was put 1e-3 × the median ratio above them, the
+    /// Sturm count there asked for every chain mode, and on a 277 000-DOF fuselage the rerun
+    /// that followed asked for a 25 GB basis.
+    #[test]
+    fn nd_segment_ends_above_the_modes_found_not_at_the_median_stiffness() {
+        let (n_chain, kk, mm) = (300, 1.0e4, 1.0);
+        let (mut k, mut m) = chain(n_chain, kk, mm, true);
+        let n = n_chain + 2 * n_chain;
+        for i in n_chain..n {
+            k.push((i, i, 1.0e6));
+            m.push((i, i, 1.0e-3));
+        }
+        let p = pencil(n, &k, &m);
+        let exact: Vec<f64> =
+            (1..=10).map(|j| 2.0 * kk / mm * (1.0 - (j as f64 * PI / (n_chain as f64 + 1.0)).cos())).collect();
+        let modes = solve_modes(&p, &ModeRequest::lowest(10), &EigenParams::default()).unwrap();
+        check_modes(&p, &modes, &exact, 1e-9);
+        assert_eq!(modes.diagnostics.n_lanczos_runs, 1, "{:?}", modes.diagnostics);
     }
 
     #[test]
