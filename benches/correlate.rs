@@ -88,6 +88,15 @@ fn case(dir: &Path, deck_path: &Path, mass_grid: u32, direct: bool) -> anyhow::R
     for ch in &c.changes {
         println!("  change {} at {}: {:?}", ch.name, ch.place, ch.params);
     }
+    // NREV_BENCH_STEPS=1: every selection step (the candidates offered and why (not)).
+    if std::env::var("NREV_BENCH_STEPS").is_ok_and(|v| v == "1") {
+        for s in &c.updating.steps {
+            println!(
+                "  step {:?}: chi2 {:.1}, f RMS {:.3}%, held-out {:.4}: {}",
+                s.changes, s.chi2, s.frequency_rms_error_pct, s.frf_nrmse_validation, s.reason
+            );
+        }
+    }
     println!(
         "  frequency RMS error {:.2}% -> {:.2}%, mean MAC {:.3} -> {:.3}, held-out FRF NRMSE {:.3} -> {:.3}",
         c.fit.frequency_rms_error_pct_nominal,

@@ -129,122 +129,99 @@ struct SetBasis {
     perturbations: Vec<Perturbation>,
 }
 
-/// The augmented basis of `set`, `None` when none of its candidates has residual vectors.
-fn set_basis(
-    aug: &Augmenter,
-    set: &[usize],
-    candidates: &[Candidate],
-    perturbations: &[Perturbation],
-    problem: &Problem,
-    basis: &SynthesisBasis,
-) -> Result<Option<SetBasis>, String> {
-    let Some(a) = aug.residual.augment(set) else { return Ok(None) };
-    let n0 = problem.eigenvalues.len();
-    let n = n0 + a.eigenvalues.len();
-    let extend = |nominal: &[Vec<f64>], dofs: &[MeasuredDof]| -> Vec<Vec<f64>> {
-        nominal.iter().cloned().chain(a.at(dofs)).collect()
-    };
-    let shape = |i: usize, r: usize| if r < n0 { aug.shapes[(i, r)] } else { a.shapes[(i, r - n0)] };
-    // The pseudo-modes lie above the band: the damping of the highest basis mode.
-    let top = basis.damping.last().copied().unwrap_or(0.01);
-    let perturbations = set
-        .iter()
-        .map(|&i| match (&candidates[i].basis, &perturbations[i].stiffness) {
-            (Basis::PointMass { .. } | Basis::PointSprings(_), _) => {
-                Ok(perturbation_in(&candidates[i], None, n, &shape, aug.wtmass))
+/// What every candidate set is fitted and scored on: the candidates and their perturbations,
+/// the problem on the nominal basis, the synthesis basis, and the static correction vectors
+/// (`None`: the nominal basis alone).
+struct Sets<'a> {
+    aug: Option<&'a Augmenter<'a>>,
+    candidates: &'a [Candidate],
+    perturbations: &'a [Perturbation],
+    problem: &'a Problem<'a>,
+    basis: &'a SynthesisBasis<'a>,
+}
+
+impl Sets<'_> {
+    /// The augmented basis of `set`, `None` without an augmenter or when none of the set's
+    /// candidates has residual vectors.
+    fn basis_of(&self, set: &[usize]) -> Result<Option<SetBasis>, String> {
+        let Some(aug) = self.aug else { return Ok(None) };
+        let Some(a) = aug.residual.augment(set) else { return Ok(None) };
+        let (candidates, perturbations, problem, basis) =
+            (self.candidates, self.perturbations, self.problem, self.basis);
+        let n0 = problem.eigenvalues.len();
+        let n = n0 + a.eigenvalues.len();
+        let extend = |nominal: &[Vec<f64>], dofs: &[MeasuredDof]| -> Vec<Vec<f64>> {
+            nominal.iter().cloned().chain(a.at(dofs)).collect()
+        };
+        let shape = |i: usize, r: usize| if r < n0 { aug.shapes[(i, r)] } else { a.shapes[(i, r - n0)] };
+        // The pseudo-modes lie above the band: the damping of the highest basis mode.
+        let top = basis.damping.last().copied().unwrap_or(0.01);
+        let perturbations = set
+            .iter()
+            .map(|&i| match (&candidates[i].basis, &perturbations[i].stiffness) {
+                (Basis::PointMass { .. } | Basis::PointSprings(_), _) => {
+                    Ok(perturbation_in(&candidates[i], None, n, &shape, aug.wtmass))
+                }
+                // A stiffness region acts on the pseudo-modes too (their deformation is its own).
+                (Basis::RegionStiffness(_), Some(b)) => Ok(Perturbation {
+                    stiffness: Some(aug.residual.stiffness_in(i, b, &a)?),
+                    ..padded(&perturbations[i], n)
+                }),
+                _ => Ok(padded(&perturbations[i], n)),
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        Ok(Some(SetBasis {
+            eigenvalues: problem.eigenvalues.iter().copied().chain(a.eigenvalues.iter().copied()).collect(),
+            at_rows: extend(problem.at_rows, aug.rows),
+            at_sensors: extend(basis.at_sensors, aug.sensors),
+            at_excitations: extend(basis.at_excitations, aug.excitations),
+            damping: basis.damping.iter().copied().chain(std::iter::repeat_n(top, a.eigenvalues.len())).collect(),
+            perturbations,
+        }))
+    }
+
+    /// Fits the candidate set `set` from `start`, on the set's augmented basis when it has
+    /// one; with `fix_last` the last candidate's parameter is held at 0 (its vectors stay in
+    /// the basis: the baseline its evidence is measured against).
+    fn fit(&self, set: &[usize], start: &[f64], fix_last: bool) -> Result<Fitted, String> {
+        let hold = |mut parts: Vec<Perturbation>| {
+            if fix_last && let Some(p) = parts.last_mut() {
+                p.bounds = [0.0, 0.0];
             }
-            // A stiffness region acts on the pseudo-modes too (their deformation is its own).
-            (Basis::RegionStiffness(_), Some(b)) => Ok(Perturbation {
-                stiffness: Some(aug.residual.stiffness_in(i, b, &a)?),
-                ..padded(&perturbations[i], n)
-            }),
-            _ => Ok(padded(&perturbations[i], n)),
+            parts
+        };
+        match self.basis_of(set)? {
+            Some(b) => {
+                let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*self.problem };
+                let owned = hold(b.perturbations.clone());
+                let parts: Vec<&Perturbation> = owned.iter().collect();
+                fit(&p, &parts, start)
+            }
+            None => {
+                let owned = hold(set.iter().map(|&k| self.perturbations[k].clone()).collect());
+                let parts: Vec<&Perturbation> = owned.iter().collect();
+                fit(self.problem, &parts, start)
+            }
+        }
+    }
+
+    /// The scores of a fit of `set` ([`Sets::fit`]): RMS frequency error, mean MAC, FRF NRMSE
+    /// fit and held out.
+    fn score(&self, set: &[usize], f: &Fitted) -> Result<(f64, f64, f64, f64), String> {
+        Ok(match self.basis_of(set)? {
+            Some(b) => {
+                let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*self.problem };
+                let s = SynthesisBasis {
+                    at_sensors: &b.at_sensors,
+                    at_excitations: &b.at_excitations,
+                    damping: &b.damping,
+                    datasets: self.basis.datasets,
+                };
+                scores(&p, f, &s)
+            }
+            None => scores(self.problem, f, self.basis),
         })
-        .collect::<Result<Vec<_>, String>>()?;
-    Ok(Some(SetBasis {
-        eigenvalues: problem.eigenvalues.iter().copied().chain(a.eigenvalues.iter().copied()).collect(),
-        at_rows: extend(problem.at_rows, aug.rows),
-        at_sensors: extend(basis.at_sensors, aug.sensors),
-        at_excitations: extend(basis.at_excitations, aug.excitations),
-        damping: basis.damping.iter().copied().chain(std::iter::repeat_n(top, a.eigenvalues.len())).collect(),
-        perturbations,
-    }))
-}
-
-/// The set's basis ([`set_basis`]) when there is an augmenter and the set has vectors.
-fn basis_of(
-    aug: Option<&Augmenter>,
-    set: &[usize],
-    candidates: &[Candidate],
-    perturbations: &[Perturbation],
-    problem: &Problem,
-    basis: &SynthesisBasis,
-) -> Result<Option<SetBasis>, String> {
-    match aug {
-        Some(a) => set_basis(a, set, candidates, perturbations, problem, basis),
-        None => Ok(None),
     }
-}
-
-/// Fits the candidate set `set` from `start`, on the set's augmented basis when it has one;
-/// with `fix_last` the last candidate's parameter is held at 0 (its vectors stay in the
-/// basis: the baseline its evidence is measured against).
-#[allow(clippy::too_many_arguments)]
-fn fit_set(
-    aug: Option<&Augmenter>,
-    set: &[usize],
-    candidates: &[Candidate],
-    perturbations: &[Perturbation],
-    problem: &Problem,
-    basis: &SynthesisBasis,
-    start: &[f64],
-    fix_last: bool,
-) -> Result<Fitted, String> {
-    let hold = |mut parts: Vec<Perturbation>| {
-        if fix_last && let Some(p) = parts.last_mut() {
-            p.bounds = [0.0, 0.0];
-        }
-        parts
-    };
-    match basis_of(aug, set, candidates, perturbations, problem, basis)? {
-        Some(b) => {
-            let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*problem };
-            let owned = hold(b.perturbations.clone());
-            let parts: Vec<&Perturbation> = owned.iter().collect();
-            fit(&p, &parts, start)
-        }
-        None => {
-            let owned = hold(set.iter().map(|&k| perturbations[k].clone()).collect());
-            let parts: Vec<&Perturbation> = owned.iter().collect();
-            fit(problem, &parts, start)
-        }
-    }
-}
-
-/// The scores of a fit of `set` ([`fit_set`]): RMS frequency error, mean MAC, FRF NRMSE fit
-/// and held out.
-fn score_set(
-    aug: Option<&Augmenter>,
-    set: &[usize],
-    candidates: &[Candidate],
-    perturbations: &[Perturbation],
-    problem: &Problem,
-    basis: &SynthesisBasis,
-    f: &Fitted,
-) -> Result<(f64, f64, f64, f64), String> {
-    Ok(match basis_of(aug, set, candidates, perturbations, problem, basis)? {
-        Some(b) => {
-            let p = Problem { eigenvalues: &b.eigenvalues, at_rows: &b.at_rows, ..*problem };
-            let s = SynthesisBasis {
-                at_sensors: &b.at_sensors,
-                at_excitations: &b.at_excitations,
-                damping: &b.damping,
-                datasets: basis.datasets,
-            };
-            scores(&p, f, &s)
-        }
-        None => scores(problem, f, basis),
-    })
 }
 
 fn scores(problem: &Problem, f: &Fitted, basis: &SynthesisBasis) -> (f64, f64, f64, f64) {
@@ -327,6 +304,7 @@ pub fn select(
     let mut current_validation = fv;
     let has_validation = basis.datasets.iter().any(|d| d.role == Role::Validation);
     let mut last_fit: Option<Fitted> = None;
+    let sets = Sets { aug, candidates, perturbations, problem, basis };
     if anything_off {
         for _ in 0..MAX_CHANGES {
             let mut tried: Vec<(usize, Fitted)> = Vec::new();
@@ -337,7 +315,7 @@ pub fn select(
                 let set: Vec<usize> = chosen.iter().copied().chain(std::iter::once(i)).collect();
                 let mut start = if chosen.is_empty() { Vec::new() } else { current.u.clone() };
                 start.push(0.0);
-                if let Ok(f) = fit_set(aug, &set, candidates, perturbations, problem, basis, &start, false) {
+                if let Ok(f) = sets.fit(&set, &start, false) {
                     tried.push((i, f));
                 }
             }
@@ -345,7 +323,7 @@ pub fn select(
             let mut accepted = None;
             for (i, f) in tried.into_iter().take(N_OFFERED) {
                 let set: Vec<usize> = chosen.iter().copied().chain(std::iter::once(i)).collect();
-                let (rms, mm, ff, fv) = score_set(aug, &set, candidates, perturbations, problem, basis, &f)?;
+                let (rms, mm, ff, fv) = sets.score(&set, &f)?;
                 // The evidence of a candidate is what its parameter adds on the same basis: the
                 // accepted changes refitted with its static correction vectors in the basis and
                 // its parameter at 0 (its vectors alone can lower χ² through the accepted ones).
@@ -354,8 +332,8 @@ pub fn select(
                 } else {
                     let mut start = current.u.clone();
                     start.push(0.0);
-                    let b = fit_set(aug, &set, candidates, perturbations, problem, basis, &start, true)?;
-                    let (_, _, _, bv) = score_set(aug, &set, candidates, perturbations, problem, basis, &b)?;
+                    let b = sets.fit(&set, &start, true)?;
+                    let (_, _, _, bv) = sets.score(&set, &b)?;
                     (b.chi2.min(current.chi2), bv.min(current_validation))
                 };
                 let drop = base_chi2 - f.chi2;

@@ -659,3 +659,123 @@ mod stiffness_tests {
         assert!(skin.iter().all(|&e| e > 3.0 * bay), "bay {bay:.2e}, skin {skin:?}");
     }
 }
+
+#[cfg(test)]
+mod mass_tests {
+    use super::Residual;
+    use crate::correlate::changes::{Basis, Candidate, LIBRARY, Law};
+    use crate::correlate::energy::project;
+    use crate::correlate::fe_modes::FeModel;
+    use crate::correlate::regions::{Region, RegionKind};
+    use crate::correlate::updating::{Perturbation, perturbation_in, reduced};
+    use crate::fem::model::ElementKind;
+    use crate::fem::{ModeRequest, Model, Params, assemble, modes_of, resolve};
+
+    fn hz(l: f64) -> f64 {
+        l.max(0.0).sqrt() / std::f64::consts::TAU
+    }
+
+    /// The bench's missing mass: 60 kg at the top boom grid near x = 10 m of the 2 000-grid
+    /// deck (grid 2591, on a longeron), basis modes to 75 Hz, the 15 modes of 3–30 Hz against
+    /// the deck with the CONM2 solved in full. The reduced model of the grid's mass with its
+    /// static correction vectors is the truth (half of the shift of modes 18–20 is the local
+    /// deformation the modes alone miss); the boom longerons' mass (PBAR 15) × 1.9, which the
+    /// bench named, is no stand-in for it solved in full either, and its modal-only reduced
+    /// model is its full solve. So the reduced basis was not why the bench named the bars: the
+    /// grid was never a candidate ([`super::super::changes`], `concentrated_mass` screening).
+    #[test]
+    fn boom_mass_reduced_against_full_solves() {
+        let mut text = Vec::new();
+        crate::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        let deck = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
+        let model = resolve(&deck, &Params::default()).unwrap();
+        let system = assemble(&model).unwrap();
+        let modes =
+            modes_of(&model, &system, &ModeRequest::below_hz(75.0), &Default::default(), model.reference_point_m)
+                .unwrap();
+        let lambda = modes.eigenvalues_rad2_s2.clone();
+        let n0 = lambda.len();
+        let g = (0..model.grid_ids.len())
+            .filter(|&g| model.grid_ids[g] >= 1001 && (model.positions_m[g][0] - 10.0).abs() < 0.3)
+            .max_by(|&a, &b| model.positions_m[a][2].total_cmp(&model.positions_m[b][2]))
+            .unwrap();
+        let id = model.grid_ids[g];
+        let solve = |m: &Model| {
+            let sys = assemble(m).unwrap();
+            modes_of(m, &sys, &ModeRequest::below_hz(40.0), &Default::default(), m.reference_point_m)
+                .unwrap()
+                .eigenvalues_rad2_s2
+        };
+        let truth_text = text.replacen("ENDDATA", &format!("CONM2   90001   {id:<8}        60.\nENDDATA"), 1);
+        let truth = solve(
+            &resolve(&crate::nastran::parse_deck_str(&truth_text, "t.bdf").unwrap(), &Params::default()).unwrap(),
+        );
+        let pid15: Vec<usize> = (0..model.elements.len())
+            .filter(|&k| deck.elements.get(&model.elements[k].id).and_then(|e| e.pid()) == Some(15))
+            .collect();
+        let mut heavy = model.clone();
+        for &k in &pid15 {
+            if let ElementKind::Beam { material, .. } = &mut heavy.elements[k].kind {
+                material.density_kg_m3 *= 1.9;
+            }
+        }
+        let bars = solve(&heavy);
+        let wtmass = model.wtmass;
+        let candidate = Candidate {
+            change: LIBRARY[2],
+            place: format!("grid {id}"),
+            ids: vec![id],
+            mass_ids: Vec::new(),
+            basis: Basis::PointMass { grid: g },
+            law: Law::Linear,
+            bounds: [0.0, 10.0],
+            prior_sd: 1.0,
+            reference: 1.0 / wtmass,
+        };
+        let region = Region {
+            name: "PBAR 15".into(),
+            kind: RegionKind::Group { name: "b".into() },
+            elements: pid15.clone(),
+            springs: false,
+        };
+        let p = project(&model, std::slice::from_ref(&region), modes.shapes.as_ref(), &lambda, &[]).unwrap();
+        let fe = FeModel { model, system, modes, source: "solved" };
+        let band: Vec<usize> = (0..n0).filter(|&j| hz(lambda[j]) > 3.0 && hz(lambda[j]) < 30.0).collect();
+        let rms = |red: &[f64], ex: &[f64]| {
+            let e: f64 = band.iter().map(|&j| ((hz(red[j]) - hz(ex[j])) / hz(ex[j])).powi(2)).sum();
+            (e / band.len() as f64).sqrt()
+        };
+        let shapes = fe.modes.shapes.as_ref();
+        let modal_part = perturbation_in(&candidate, None, n0, &|i, r| shapes[(i, r)], wtmass);
+        let residual = Residual::new(&fe, std::slice::from_ref(&candidate), &[]).unwrap();
+        let a = residual.augment(&[0]).unwrap();
+        let shape = |i: usize, r: usize| if r < n0 { shapes[(i, r)] } else { a.shapes[(i, r - n0)] };
+        let eig: Vec<f64> = lambda.iter().chain(&a.eigenvalues).copied().collect();
+        let aug_part = perturbation_in(&candidate, None, eig.len(), &shape, wtmass);
+        let bar_part = Perturbation {
+            stiffness: None,
+            mass: Some(p.mass[0].clone()),
+            law: Law::Linear,
+            bounds: [-1.0, 10.0],
+            prior_sd: 1.0,
+        };
+        let cm_modal = |m: f64| reduced(&lambda, &[&modal_part], &[m], &[]).unwrap().eigenvalues;
+        let cm_aug = |m: f64| reduced(&eig, &[&aug_part], &[m], &[]).unwrap().eigenvalues;
+        let bar_modal = |s: f64| reduced(&lambda, &[&bar_part], &[s - 1.0], &[]).unwrap().eigenvalues;
+        let nominal = rms(&lambda, &truth);
+        let (modal60, aug60) = (rms(&cm_modal(60.0), &truth), rms(&cm_aug(60.0), &truth));
+        let (bars_truth, bars_reduced) = (rms(&bars, &truth), rms(&bar_modal(1.9), &bars));
+        eprintln!(
+            "grid {id}, {} modes 3-30 Hz: nominal {nominal:.2e}; 60 kg modal-only {modal60:.2e}, augmented {aug60:.2e}; \
+             PBAR 15 mass x 1.9 solved in full {bars_truth:.2e} from the truth, its reduced model {bars_reduced:.2e} from it",
+            band.len()
+        );
+        // The point mass with its vectors is the truth (a Rayleigh–Ritz model of it).
+        assert!(aug60 < 3e-6, "augmented {aug60:.2e}");
+        assert!(modal60 > 0.1 * nominal, "modal-only {modal60:.2e} already fits (nominal {nominal:.2e})");
+        // The bars' mass is no stand-in for it, and its reduced model is its full solve.
+        assert!(bars_truth > 0.15 * nominal, "PBAR 15 x 1.9 {bars_truth:.2e}, nominal {nominal:.2e}");
+        assert!(bars_reduced < 2e-5, "PBAR 15 x 1.9 reduced {bars_reduced:.2e}");
+    }
+}

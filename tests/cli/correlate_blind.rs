@@ -206,8 +206,19 @@ fn r17_blind_cases_from_direct_frequency_response() {
     // superposition of the truth deck's own modes to 60 Hz (2x the band top) from
     // `nrev fem modes --punch`, with ζ = 1.2 %.
     let direct = std::env::var("NREV_BLIND_DIRECT").is_ok_and(|v| v == "1");
+    // NREV_BLIND_CASES=3 (or 0,3,…): only those cases (0-based). A skipped case draws its
+    // noise all the same, so each case sees the noise it sees in the full run.
+    let only: Option<Vec<usize>> = std::env::var("NREV_BLIND_CASES")
+        .ok()
+        .map(|v| v.split(',').map(|k| k.trim().parse().expect("NREV_BLIND_CASES: case indices")).collect());
     let mut score = Vec::new();
     for (k, case) in cases(&nominal).into_iter().enumerate() {
+        if only.as_ref().is_some_and(|o| !o.contains(&k)) {
+            for _ in 0..2 * sensors.len() * excitations.len() * lines.len() {
+                rng.normal();
+            }
+            continue;
+        }
         let truth = dir.join(format!("truth{k}.bdf"));
         std::fs::write(&truth, &case.truth).unwrap();
         let frfs = if direct {
@@ -259,17 +270,17 @@ fn r17_blind_cases_from_direct_frequency_response() {
             serde_json::to_string(&changes).unwrap(),
             v["fit"]
         );
-        score.push((case.name, ok));
+        score.push((k, case.name, ok));
         if let Ok(keep) = std::env::var("NREV_R17_KEEP") {
             let _ = std::process::Command::new("cp").args(["-r", &dir.display().to_string(), &keep]).status();
         }
     }
-    let passed = score.iter().filter(|(_, ok)| *ok).count();
+    let passed = score.iter().filter(|(_, _, ok)| *ok).count();
     eprintln!("blind score: {passed} of {}", score.len());
-    assert!(score[0].1, "false positive on the unchanged deck");
+    assert!(score.iter().all(|&(k, _, ok)| k != 0 || ok), "false positive on the unchanged deck");
     // The direct-FRF generator's score is not established yet (README): there only the false
     // positive is checked.
-    if !direct {
+    if !direct && only.is_none() {
         assert!(
             passed >= MIN_BLIND_SCORE,
             "blind score {passed} of {} below the README's {MIN_BLIND_SCORE}",
