@@ -508,13 +508,13 @@ mod tests {
 }
 
 #[cfg(test)]
-mod stiffness_tests {
+mod local_change_tests {
     use super::Residual;
     use crate::correlate::changes::{Basis, Candidate, LIBRARY, Law};
     use crate::correlate::energy::project;
     use crate::correlate::fe_modes::FeModel;
     use crate::correlate::regions::{Region, RegionKind};
-    use crate::correlate::updating::{Perturbation, reduced};
+    use crate::correlate::updating::{Perturbation, perturbation_in, reduced};
     use crate::fem::model::ElementKind;
     use crate::fem::{ModeRequest, Model, Params, assemble, modes_of, resolve};
 
@@ -542,6 +542,21 @@ mod stiffness_tests {
         l.max(0.0).sqrt() / std::f64::consts::TAU
     }
 
+    /// The blind test's 2 000-grid example deck (text, deck, model, system) and its modes to
+    /// 75 Hz, the updating basis.
+    fn example_deck_to_75_hz() -> (String, crate::nastran::Deck, Model, crate::fem::System, crate::fem::ModalResult) {
+        let mut text = Vec::new();
+        crate::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        let deck = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
+        let model = resolve(&deck, &Params::default()).unwrap();
+        let system = assemble(&model).unwrap();
+        let modes =
+            modes_of(&model, &system, &ModeRequest::below_hz(75.0), &Default::default(), model.reference_point_m)
+                .unwrap();
+        (text, deck, model, system, modes)
+    }
+
     /// The blind test's two local stiffness changes on its 2 000-grid example deck (CROD 13
     /// at 0.3 of its stiffness; the first boom bay's skin at 0.25), modes to 75 Hz (the
     /// updating basis): the reduced model on the nominal modes alone, at the true scale,
@@ -552,15 +567,7 @@ mod stiffness_tests {
     /// below them), and the bay at its true scale beats every scale of the skin.
     #[test]
     fn static_correction_vectors_capture_local_stiffness_changes() {
-        let mut text = Vec::new();
-        crate::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
-        let text = String::from_utf8(text).unwrap();
-        let deck = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
-        let model = resolve(&deck, &Params::default()).unwrap();
-        let system = assemble(&model).unwrap();
-        let modes =
-            modes_of(&model, &system, &ModeRequest::below_hz(75.0), &Default::default(), model.reference_point_m)
-                .unwrap();
+        let (_, deck, model, system, modes) = example_deck_to_75_hz();
         let lambda = modes.eigenvalues_rad2_s2.clone();
         let strut = model.elements.iter().position(|e| e.card == "CROD" && e.id == 13).unwrap();
         let pid2: Vec<usize> = (0..model.elements.len())
@@ -658,22 +665,6 @@ mod stiffness_tests {
         eprintln!("joint: bay x 0.25 {bay:.2e}; skin x 0.9..0.6 {skin:?}");
         assert!(skin.iter().all(|&e| e > 3.0 * bay), "bay {bay:.2e}, skin {skin:?}");
     }
-}
-
-#[cfg(test)]
-mod mass_tests {
-    use super::Residual;
-    use crate::correlate::changes::{Basis, Candidate, LIBRARY, Law};
-    use crate::correlate::energy::project;
-    use crate::correlate::fe_modes::FeModel;
-    use crate::correlate::regions::{Region, RegionKind};
-    use crate::correlate::updating::{Perturbation, perturbation_in, reduced};
-    use crate::fem::model::ElementKind;
-    use crate::fem::{ModeRequest, Model, Params, assemble, modes_of, resolve};
-
-    fn hz(l: f64) -> f64 {
-        l.max(0.0).sqrt() / std::f64::consts::TAU
-    }
 
     /// The bench's missing mass: 60 kg at the top boom grid near x = 10 m of the 2 000-grid
     /// deck (grid 2591, on a longeron), basis modes to 75 Hz, the 15 modes of 3–30 Hz against
@@ -685,15 +676,7 @@ mod mass_tests {
     /// grid was never a candidate ([`super::super::changes`], `concentrated_mass` screening).
     #[test]
     fn boom_mass_reduced_against_full_solves() {
-        let mut text = Vec::new();
-        crate::example_airframe::write_example_airframe(2_000, &mut text).unwrap();
-        let text = String::from_utf8(text).unwrap();
-        let deck = crate::nastran::parse_deck_str(&text, "ex.bdf").unwrap();
-        let model = resolve(&deck, &Params::default()).unwrap();
-        let system = assemble(&model).unwrap();
-        let modes =
-            modes_of(&model, &system, &ModeRequest::below_hz(75.0), &Default::default(), model.reference_point_m)
-                .unwrap();
+        let (text, deck, model, system, modes) = example_deck_to_75_hz();
         let lambda = modes.eigenvalues_rad2_s2.clone();
         let n0 = lambda.len();
         let g = (0..model.grid_ids.len())
