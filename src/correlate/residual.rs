@@ -424,10 +424,26 @@ impl<'a> Residual<'a> {
     }
 }
 
+/// The `concentrated_mass` candidate at analysis grid `g` (deck id `id`), for the tests.
+#[cfg(test)]
+fn point_mass_candidate(id: u32, g: usize, reference: f64) -> crate::correlate::changes::Candidate {
+    use crate::correlate::changes::{Basis, Candidate, LIBRARY, Law};
+    Candidate {
+        change: LIBRARY[2],
+        place: format!("grid {id}"),
+        ids: vec![id],
+        mass_ids: Vec::new(),
+        basis: Basis::PointMass { grid: g },
+        law: Law::Linear,
+        bounds: [0.0, 10.0],
+        prior_sd: 1.0,
+        reference,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::correlate::changes::{LIBRARY, Law};
     use crate::correlate::updating::{perturbation, perturbation_in, reduced};
     use crate::fem::{Params, assemble, modes_of, resolve};
 
@@ -461,17 +477,7 @@ mod tests {
                 .unwrap()
                 .eigenvalues_rad2_s2;
         let wtmass = model.wtmass;
-        let candidate = Candidate {
-            change: LIBRARY[2],
-            place: format!("grid {id}"),
-            ids: vec![id],
-            mass_ids: Vec::new(),
-            basis: Basis::PointMass { grid: g },
-            law: Law::Linear,
-            bounds: [0.0, 10.0],
-            prior_sd: 1.0,
-            reference: 60.0 / wtmass,
-        };
+        let candidate = point_mass_candidate(id, g, 60.0 / wtmass);
         let fe = FeModel { model, system, modes, source: "solved" };
         let lambda = fe.modes.eigenvalues_rad2_s2.clone();
         let n0 = lambda.len();
@@ -705,17 +711,7 @@ mod local_change_tests {
         }
         let bars = solve(&heavy);
         let wtmass = model.wtmass;
-        let candidate = Candidate {
-            change: LIBRARY[2],
-            place: format!("grid {id}"),
-            ids: vec![id],
-            mass_ids: Vec::new(),
-            basis: Basis::PointMass { grid: g },
-            law: Law::Linear,
-            bounds: [0.0, 10.0],
-            prior_sd: 1.0,
-            reference: 1.0 / wtmass,
-        };
+        let candidate = super::point_mass_candidate(id, g, 1.0 / wtmass);
         let region = Region {
             name: "PBAR 15".into(),
             kind: RegionKind::Group { name: "b".into() },
