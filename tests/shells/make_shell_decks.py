@@ -14,9 +14,13 @@ Writes complete SOL 103 decks (NASTRAN small-field, SI) that nrev and MYSTRAN bo
   (`qr`) or 2 N^2 CTRIA3 (`t3`); Leissa's frequencies are the reference (benchmarks.py).
 - fuse_r<R>: helicopter-like fuselage: the same skin (R = 1 m, L = 6 m, 24R skin nodes per
   ring, 12 bays of 2R elements), CBAR frames every bay in the skin plane, a floor of CQUAD4
-  at z = -0.5 m sharing the skin nodes at 120 and 240 degrees, free-free.
+  at z = -0.5 m sharing the skin nodes at 120 and 240 degrees, free-free. Where a frame
+  crosses the floor edge its in-plane force enters the floor membrane at one node: the deck
+  has no mesh-converged limit (README, shell benchmarks).
+- fusebeam_r<R>: the same with a CBAR floor beam across the floor at every frame station,
+  which removes that point junction.
 
-R = 1, 2, 4 refine every element R times in both directions; frames stay at the coarse
+R = 1, 2, 4, 8 refine every element R times in both directions; frames stay at the coarse
 stations, split into R bars per coarse bar. Shares no code with nrev (standard library only).
 
 usage: python3 tests/shells/make_shell_decks.py OUT_DIR [NAME ...]
