@@ -284,7 +284,7 @@ pub(crate) fn run(
     }
     let first_locked = defl.len();
     let mut v = zeros_or_out_of_memory(n, m_max)?;
-    let mut t = Mat::<f64>::zeros(m_max, m_max);
+    let mut t = zeros_or_out_of_memory(m_max, m_max)?;
 
     // Start block.
     let mut w = random_block(n, b, rng);

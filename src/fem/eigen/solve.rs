@@ -352,9 +352,9 @@ fn lanczos_modes(
         Ok::<RunStats, Error>(s)
     };
 
-    // Only the modes below `a`, the last edge a Sturm count verified, count: a restart can
-    // lock a pair far up the spectrum (a massless direction's round-off Ritz value), and
-    // counting it would end the search with modes missing in between.
+    // Only the modes below `a`, the last edge a Sturm count verified, count: a pair locked
+    // far up the spectrum (possible on a restart; not the measured failure) would otherwise
+    // end the search with modes missing in between.
     while defl.count_in(lo0, a) < n_target {
         let remaining = n_target - defl.count_in(lo0, a);
         let interval_mode = match upper {
@@ -397,9 +397,8 @@ fn lanczos_modes(
             break;
         }
         found.sort_by(f64::total_cmp);
-        // The segment holds the k lowest modes found above a. A restart can also lock
-        // converged Ritz pairs far up the spectrum: they stay in the deflation for a later
-        // segment, but must not stretch this one (its Sturm count would ask for thousands).
+        // The segment holds the k lowest modes found above a. Pairs a restart may lock further
+        // up stay in the deflation for a later segment but do not stretch this one.
         // The segment ends in a gap: a next value within round-off of the top is another
         // copy of a multiple eigenvalue (an ND cut can fall inside one), which must lie
         // inside the segment for the Sturm count and the reruns to find it.
